@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.22)
+project(superdem VERSION 0.1.0 LANGUAGES CXX)
+
+# Dependencies come from Debian 12's archive (cmake/bootstrap.sh installs them).
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# -march=native: the force kernel is throughput-bound; results stay bit-reproducible for one
+# binary on one machine (no -ffast-math: restarts must continue bit for bit and NaN guards work).
+option(SUPERDEM_NATIVE "Tune for the build machine's CPU" ON)
+set(SUPERDEM_OPT_FLAGS -O3 -fno-math-errno)
+if(SUPERDEM_NATIVE)
+  list(APPEND SUPERDEM_OPT_FLAGS -march=native)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
+
+execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} describe --always --dirty --tags
+                OUTPUT_VARIABLE SUPERDEM_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SUPERDEM_GIT)
+  set(SUPERDEM_GIT "unknown")
+endif()
+
+# The library: everything under src/ but the command's main().
+file(GLOB_RECURSE SUPERDEM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+list(FILTER SUPERDEM_LIB_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
+add_library(superdem_lib STATIC ${SUPERDEM_LIB_SOURCES})
+target_include_directories(superdem_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_compile_options(superdem_lib PUBLIC -Wall -Wextra ${SUPERDEM_OPT_FLAGS})
+target_compile_definitions(superdem_lib PUBLIC
+  SUPERDEM_VERSION="${PROJECT_VERSION}+${SUPERDEM_GIT}"
+  SUPERDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(superdem_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                      CLI11::CLI11 fmt::fmt Threads::Threads)
+
+add_executable(superdem src/cli/main.cpp)
+target_link_libraries(superdem PRIVATE superdem_lib)
+
+# Tests: one GoogleTest binary per ctest label; files mirror src/.
+enable_testing()
+include(GoogleTest)
+function(superdem_test_binary name label)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${ARGN})
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE superdem_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    SUPERDEM_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
+    SUPERDEM_BINARY="$<TARGET_FILE:superdem>")
+  add_dependencies(${name} superdem)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+superdem_test_binary(superdem_unit_tests unit ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
+superdem_test_binary(superdem_validation_tests validation ${CMAKE_SOURCE_DIR}/tests/validation/*.cpp)
+superdem_test_binary(superdem_slow_tests slow ${CMAKE_SOURCE_DIR}/tests/slow/*.cpp)
+
+# Benchmarks (never timed tests).
+file(GLOB SUPERDEM_PERF_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/perf/*.cpp)
+foreach(src ${SUPERDEM_PERF_SOURCES})
+  get_filename_component(stem ${src} NAME_WE)
+  add_executable(${stem} ${src})
+  target_link_libraries(${stem} PRIVATE superdem_lib)
+endforeach()
