@@ -1,0 +1,52 @@
+#pragma once
+/// Step 6 of the loop: forces and torques on every body from the contact law summed over the
+/// touching sphere pairs of different bodies, and over sphere-wall contacts.
+///
+/// Guarantees: Newton's third law holds pair by pair (the force on j is exactly minus the
+/// force on i); with LeverArm::contact_point both bodies see the force at the same point, so
+/// the total angular momentum of a non-periodic system is conserved to rounding. Forces are
+/// summed in the list's key order, so they do not depend on when the list was rebuilt.
+#include <cstdint>
+#include <map>
+#include <tuple>
+#include <vector>
+
+#include "contact/contact_law.hpp"
+#include "neighbor/contact_list.hpp"
+#include "neighbor/sphere_frames.hpp"
+#include "state/system_state.hpp"
+
+namespace superdem {
+
+/// Tangential springs of sphere-wall contacts, keyed by (body id, sphere, wall).
+struct WallContacts {
+  struct Entry {
+    Vec3 spring = Vec3::Zero();
+    std::int64_t last_touch = -1;
+  };
+  std::map<std::tuple<std::int64_t, std::int32_t, std::int32_t>, Entry> entries;
+};
+
+/// What the observer needs from a force evaluation (filled only when asked: it costs a little).
+struct ContactTotals {
+  std::int64_t sphere_contacts = 0;  ///< touching sphere-sphere pairs
+  std::int64_t body_contacts = 0;    ///< body pairs with at least one touching sphere pair
+  std::int64_t wall_contacts = 0;    ///< touching sphere-wall pairs
+  double elastic_energy = 0.0;       ///< sum of kn delta^2 / 2 + kt |xi|^2 / 2
+  Mat3 virial = Mat3::Zero();        ///< sum over body-body contacts of branch (X_i - X_j) (x) F_ij
+  std::vector<Vec3> wall_force;      ///< total force the grains exert on each wall
+};
+
+/// Zeroes the bodies' forces and torques and accumulates all contact forces. `evaluation` tags
+/// this force evaluation (the step whose positions are used); a spring continues only when its
+/// pair also touched at evaluation - 1. `update_springs` is false only for the set-up
+/// evaluation of a fresh start (as LAMMPS' setup), where springs must not advance.
+struct ForcePassOptions {
+  bool update_springs = true;
+  bool observe = false;
+};
+ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, ContactList& list,
+                             WallContacts& wall_contacts, const ContactParameters& params, double dt,
+                             std::int64_t evaluation, ForcePassOptions options);
+
+}  // namespace superdem

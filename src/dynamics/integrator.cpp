@@ -1,0 +1,96 @@
+#include "dynamics/integrator.hpp"
+
+#include "math/quaternion.hpp"
+
+namespace superdem {
+
+void kick(Bodies& bodies, const std::vector<Shape>& shapes, double h) {
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const double inverse_mass = 1.0 / shapes[bodies.shape[b]].mass();
+    bodies.velocity[b] += (h * inverse_mass) * bodies.force[b];
+    bodies.angular_momentum[b] += h * bodies.torque[b];
+  }
+}
+
+namespace {
+
+/// Free rotation about body axis k for a time h: pi_k is conserved, the orientation turns by
+/// phi = h pi_k / I_k about e_k (body frame) and the body-frame momentum by -phi.
+inline void rotate_about_axis(int k, double h, const Vec3& inertia, Quat& q, Vec3& pi) {
+  const double phi = h * pi(k) / inertia(k);
+  Vec3 axis = Vec3::Zero();
+  axis(k) = phi;
+  q = q * rotation_quaternion(axis);
+  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  const double c = std::cos(phi), s = std::sin(phi);
+  const double pi_i = pi(i), pi_j = pi(j);
+  pi(i) = c * pi_i + s * pi_j;
+  pi(j) = -s * pi_i + c * pi_j;
+}
+
+}  // namespace
+
+Quat rotate_free(const Shape& shape, const Quat& q, const Vec3& angular_momentum, double dt,
+                 RotationScheme scheme) {
+  Quat out;
+  auto omega_at = [&](const Quat& at) {
+    return Vec3(at * (at.conjugate() * angular_momentum).cwiseQuotient(shape.inertia()));
+  };
+  auto advance = [](const Quat& base, const Vec3& omega, const Quat& at, double h) {
+    const Quat dq = Quat(0.0, omega.x(), omega.y(), omega.z()) * at;  // dq/dt = (0, w) q / 2
+    Quat q1(base.w() + h * dq.w(), base.x() + h * dq.x(), base.y() + h * dq.y(), base.z() + h * dq.z());
+    q1.normalize();
+    return q1;
+  };
+  if (scheme == RotationScheme::richardson) {
+    // LAMMPS FixRigid::richardson with dtq = dt/2: a full step and two half steps, extrapolated.
+    const double dtq = 0.5 * dt;
+    const Vec3 omega = omega_at(q);
+    const Quat full = advance(q, omega, q, dtq);
+    Quat half = advance(q, omega, q, 0.5 * dtq);
+    half = advance(half, omega_at(half), half, 0.5 * dtq);
+    out = Quat(2.0 * half.w() - full.w(), 2.0 * half.x() - full.x(), 2.0 * half.y() - full.y(),
+               2.0 * half.z() - full.z());
+  } else if (scheme == RotationScheme::explicit_euler) {
+    const Vec3 omega = q * (q.conjugate() * angular_momentum).cwiseQuotient(shape.inertia());
+    const Quat w(0.0, omega.x(), omega.y(), omega.z());
+    const Quat dq = w * q;
+    out = Quat(q.w() + 0.5 * dt * dq.w(), q.x() + 0.5 * dt * dq.x(), q.y() + 0.5 * dt * dq.y(),
+               q.z() + 0.5 * dt * dq.z());
+  } else if (shape.isotropic) {
+    out = rotation_quaternion(angular_momentum * (dt / shape.inertia().x())) * q;
+  } else {
+    Vec3 pi = q.conjugate() * angular_momentum;
+    out = q;
+    const Vec3& inertia = shape.inertia();
+    rotate_about_axis(2, 0.5 * dt, inertia, out, pi);
+    rotate_about_axis(1, 0.5 * dt, inertia, out, pi);
+    rotate_about_axis(0, dt, inertia, out, pi);
+    rotate_about_axis(1, 0.5 * dt, inertia, out, pi);
+    rotate_about_axis(2, 0.5 * dt, inertia, out, pi);
+  }
+  out.normalize();
+  if (out.w() < 0.0) out.coeffs() = -out.coeffs();  // one sign per orientation: qw >= 0
+  return out;
+}
+
+void drift(Bodies& bodies, const std::vector<Shape>& shapes, double dt, RotationScheme scheme) {
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    bodies.position[b] += dt * bodies.velocity[b];
+    bodies.orientation[b] =
+        rotate_free(shapes[bodies.shape[b]], bodies.orientation[b], bodies.angular_momentum[b], dt, scheme);
+  }
+}
+
+KineticEnergy kinetic_energy(const Bodies& bodies, const std::vector<Shape>& shapes) {
+  KineticEnergy e;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const Shape& shape = shapes[bodies.shape[b]];
+    e.translational += 0.5 * shape.mass() * bodies.velocity[b].squaredNorm();
+    const Vec3 pi = bodies.orientation[b].conjugate() * bodies.angular_momentum[b];
+    e.rotational += 0.5 * pi.cwiseProduct(pi).cwiseQuotient(shape.inertia()).sum();
+  }
+  return e;
+}
+
+}  // namespace superdem

@@ -1,0 +1,40 @@
+#pragma once
+/// Steps 1, 2 and 7 of the loop: velocity Verlet for the centres of mass and a symplectic,
+/// time-reversible splitting for the rotation (NO_SQUISH: Miller, Eleftheriou, Pattnaik,
+/// Ndirango, Newns and Martyna, J. Chem. Phys. 116, 8649 (2002), Eq. 23 with the free-rotor
+/// sequence R3(h/2) R2(h/2) R1(h) R2(h/2) R3(h/2) in the body frame).
+///
+/// Guarantees: the space-frame angular momentum is untouched by the drift (a free rotor
+/// conserves it exactly); each sub-rotation is exact, so q stays a unit quaternion to
+/// rounding (renormalised once per drift); bodies with equal principal moments rotate by the
+/// exact exponential map, exp(omega dt), with no splitting error.
+#include "state/system_state.hpp"
+
+namespace superdem {
+
+/// How the orientation advances.
+enum class RotationScheme {
+  no_squish,        ///< symplectic splitting (default)
+  explicit_euler,   ///< q += dt/2 (0, omega) q, renormalised: first order, not symplectic (for the stability chart)
+  richardson,       ///< LAMMPS fix rigid's Richardson iteration (Kamberaj et al. 2005), for one-to-one comparisons
+};
+
+/// v += h F / M and L += h T for every body.
+void kick(Bodies& bodies, const std::vector<Shape>& shapes, double h);
+
+/// x += dt v and the orientation by the rotation scheme.
+void drift(Bodies& bodies, const std::vector<Shape>& shapes, double dt, RotationScheme scheme);
+
+/// One free-rotor step of a single body (exposed for tests).
+Quat rotate_free(const Shape& shape, const Quat& q, const Vec3& angular_momentum, double dt,
+                 RotationScheme scheme);
+
+/// Translational and rotational kinetic energy of all bodies.
+struct KineticEnergy {
+  double translational = 0.0;
+  double rotational = 0.0;
+  double total() const { return translational + rotational; }
+};
+KineticEnergy kinetic_energy(const Bodies& bodies, const std::vector<Shape>& shapes);
+
+}  // namespace superdem

@@ -1,0 +1,108 @@
+#include "dynamics/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include "boundary/periodic.hpp"
+#include "io/error.hpp"
+
+namespace superdem {
+
+Simulation::Simulation(SystemState state, SimulationSettings settings)
+    : state_(std::move(state)), settings_(settings), list_(settings.skin) {
+  if (!(settings_.dt > 0.0)) throw Error("dt", "the time step must be positive");
+  if (!(settings_.skin > 0.0)) throw Error("skin", "the skin must be positive");
+  // Minimum image must be the nearest image for every pair within reach (DESIGN.md invariant).
+  const double reach = list_.required_reach(state_);
+  for (int a = 0; a < 3; ++a) {
+    if (state_.box.periodic[a] && state_.box.length(a) <= 2.0 * reach)
+      throw Error("box", fmt::format("periodic length {} along {} must exceed twice the contact reach {} "
+                                     "(two bounding radii + skin)",
+                                     state_.box.length(a), "xyz"[a], reach));
+  }
+  wrap_into_box(state_.box, state_.bodies);
+  frames_.layout(state_);
+  frames_.update(state_);
+  list_.build(state_, frames_, state_.step - 1);
+  if (state_.forces_current) {
+    // A checkpoint: forces and springs are those of the uninterrupted run after its last step.
+    list_.restore_springs(state_, frames_, state_.contact_history, state_.step);
+    for (const WallSpring& w : state_.wall_history)
+      wall_contacts_.entries[{w.body, w.sphere, w.wall}] = {w.spring, state_.step};
+  } else {
+    // A fresh start: springs start empty and are not advanced by the set-up evaluation.
+    compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, settings_.dt, state_.step,
+                   {.update_springs = false, .observe = false});
+    add_gravity();
+    state_.forces_current = true;
+  }
+  state_.contact_history.clear();
+  state_.wall_history.clear();
+}
+
+void Simulation::step() {
+  Bodies& bodies = state_.bodies;
+  const double dt = settings_.dt;
+  kick(bodies, state_.shapes, 0.5 * dt);                     // 1
+  drift(bodies, state_.shapes, dt, settings_.rotation);      // 2
+  state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;        // 3 (homogeneous shear)
+  wrap_into_box(state_.box, bodies);
+  const std::int64_t evaluation = state_.step + 1;
+  frames_.update(state_);                                    // 5
+  if (list_.needs_rebuild(state_)) list_.build(state_, frames_, state_.step);  // 4
+  compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, dt, evaluation, {});  // 6
+  add_gravity();
+  kick(bodies, state_.shapes, 0.5 * dt);                     // 7
+  state_.step = evaluation;
+  state_.time += dt;
+}
+
+void Simulation::add_gravity() {
+  if (settings_.gravity == Vec3::Zero()) return;
+  Bodies& bodies = state_.bodies;
+  for (std::size_t b = 0; b < bodies.size(); ++b) bodies.force[b] += state_.shapes[bodies.shape[b]].mass() * settings_.gravity;
+}
+
+Observation Simulation::observe() const {
+  Observation o;
+  o.step = state_.step;
+  o.time = state_.time;
+  o.kinetic = kinetic_energy(state_.bodies, state_.shapes);
+  // Re-run the force pass on copies, so that observing changes nothing.
+  SystemState copy = state_;
+  ContactList list = list_;
+  WallContacts walls = wall_contacts_;
+  // Tag it as the next evaluation so that live springs count, and do not advance them.
+  ContactTotals totals = compute_forces(copy, frames_, list, walls, settings_.contact, settings_.dt, state_.step + 1,
+                                        {.update_springs = false, .observe = true});
+  o.elastic_energy = totals.elastic_energy;
+  o.sphere_contacts = totals.sphere_contacts;
+  o.body_contacts = totals.body_contacts;
+  o.wall_contacts = totals.wall_contacts;
+  Mat3 kinetic = Mat3::Zero();
+  const Bodies& bodies = state_.bodies;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const double m = state_.shapes[bodies.shape[b]].mass();
+    kinetic += m * bodies.velocity[b] * bodies.velocity[b].transpose();
+    o.momentum += m * bodies.velocity[b];
+    Vec3 x = bodies.position[b];
+    x += bodies.image[b].cast<double>().cwiseProduct(state_.box.length);
+    x.x() += bodies.image[b].y() * state_.box.tilt_xy;
+    o.angular_momentum += x.cross(m * bodies.velocity[b]) + bodies.angular_momentum[b];
+  }
+  o.stress = (kinetic + totals.virial) / state_.box.volume();
+  o.pressure = o.stress.trace() / 3.0;
+  return o;
+}
+
+SystemState Simulation::snapshot() const {
+  SystemState s = state_;
+  s.contact_history = list_.touching_springs(state_, frames_, state_.step);
+  for (const auto& [key, entry] : wall_contacts_.entries) {
+    if (entry.last_touch != state_.step) continue;
+    s.wall_history.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), entry.spring});
+  }
+  s.forces_current = true;
+  return s;
+}
+
+}  // namespace superdem

@@ -1,0 +1,71 @@
+#pragma once
+/// The time loop of DESIGN.md ("One time step"), serial. A Simulation owns the SystemState and
+/// the derived, rebuildable structures (sphere frames, contact list); nothing in those is state:
+/// a Simulation made from the same SystemState continues bit for bit.
+#include <cstdint>
+#include <functional>
+
+#include "contact/contact_law.hpp"
+#include "dynamics/force_pass.hpp"
+#include "dynamics/integrator.hpp"
+#include "neighbor/contact_list.hpp"
+#include "neighbor/sphere_frames.hpp"
+#include "state/system_state.hpp"
+
+namespace superdem {
+
+struct SimulationSettings {
+  ContactParameters contact;
+  double dt = 1e-4;      ///< time step, in the clock unit of PHYSICS.md §1
+  double skin = 0.05;    ///< Verlet skin, in a
+  RotationScheme rotation = RotationScheme::no_squish;
+  Vec3 gravity = Vec3::Zero();  ///< uniform acceleration on every body, reduced units
+};
+
+/// What a log line reports.
+struct Observation {
+  std::int64_t step = 0;
+  double time = 0.0;
+  KineticEnergy kinetic;
+  double elastic_energy = 0.0;
+  double pressure = 0.0;  ///< (kinetic + contact virial) / (3 V), reduced units
+  Mat3 stress = Mat3::Zero();
+  std::int64_t sphere_contacts = 0, body_contacts = 0, wall_contacts = 0;
+  Vec3 momentum = Vec3::Zero();
+  Vec3 angular_momentum = Vec3::Zero();  ///< about the origin, from unwrapped positions
+};
+
+class Simulation {
+ public:
+  Simulation(SystemState state, SimulationSettings settings);
+
+  /// One velocity-Verlet step.
+  void step();
+  /// Runs n steps.
+  void run(std::int64_t n) {
+    for (std::int64_t k = 0; k < n; ++k) step();
+  }
+
+  /// Measures the current state (re-evaluates the contact totals without changing anything).
+  Observation observe() const;
+
+  const SystemState& state() const { return state_; }
+  SystemState& mutable_state() { return state_; }
+  const SimulationSettings& settings() const { return settings_; }
+  /// The state with the contact history in its canonical, id-keyed form (for checkpoints).
+  SystemState snapshot() const;
+  std::int64_t list_builds() const { return list_.builds(); }
+  std::size_t candidate_pairs() const { return list_.sphere_a.size(); }
+  const ContactList& contact_list() const { return list_; }
+  const SphereFrames& frames() const { return frames_; }
+
+ private:
+  void add_gravity();
+  SystemState state_;
+  SimulationSettings settings_;
+  SphereFrames frames_;
+  ContactList list_;
+  WallContacts wall_contacts_;
+};
+
+}  // namespace superdem

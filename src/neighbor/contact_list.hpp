@@ -1,0 +1,71 @@
+#pragma once
+/// Candidate sphere pairs between different bodies, found in two levels and kept between
+/// rebuilds (a Verlet list with skin):
+///  1. body pairs whose bounding spheres come within the skin (cell binning of body centres);
+///  2. for each such pair, the sphere pairs within r_a + r_b + skin, after culling each body's
+///     spheres against the other body's box in that body's frame (cheap for cube-like shapes,
+///     whose box is tight).
+///
+/// Guarantee: between rebuilds, every sphere pair that touches is in the list, as long as
+/// needs_rebuild() is honoured: it fires when twice the largest displacement of any sphere
+/// since the build, plus the change of the box lengths and tilt, exceeds the skin.
+///
+/// Order: body pairs are sorted by (slot_i, slot_j), slot_i < slot_j, and candidates by
+/// (body pair, sphere a, sphere b). Forces are accumulated in that order, and non-touching
+/// candidates contribute nothing, so the forces do not depend on when the list was rebuilt.
+#include <cstdint>
+#include <vector>
+
+#include "neighbor/sphere_frames.hpp"
+#include "state/system_state.hpp"
+
+namespace superdem {
+
+struct BodyPair {
+  int i, j;          ///< body slots, i < j
+  double m_eff;      ///< effective mass of the two bodies
+};
+
+class ContactList {
+ public:
+  explicit ContactList(double skin = 0.05) : skin_(skin) {}
+
+  double skin() const { return skin_; }
+
+  /// Rebuilds both levels from the current state; carries the tangential springs of the
+  /// candidates that touched at the force evaluation `previous_evaluation` over to the new list.
+  void build(const SystemState& state, const SphereFrames& frames, std::int64_t previous_evaluation);
+
+  bool needs_rebuild(const SystemState& state) const;
+
+  /// Largest periodic reach the list needs: half the box must exceed it (checked at start-up).
+  double required_reach(const SystemState& state) const;
+
+  std::int64_t builds() const { return builds_; }
+
+  // The list itself (read and written by the force pass).
+  std::vector<BodyPair> body_pairs;
+  std::vector<std::int32_t> sphere_a;   ///< global contact-sphere index on body i
+  std::vector<std::int32_t> sphere_b;   ///< global contact-sphere index on body j
+  std::vector<std::int32_t> pair_of;    ///< index into body_pairs
+  std::vector<Vec3> spring;             ///< tangential spring xi
+  std::vector<std::int64_t> last_touch; ///< step at which the pair last touched (-1: never)
+
+  /// The springs of candidates that touched at `step`, keyed by global ids (for checkpoints).
+  std::vector<ContactSpring> touching_springs(const SystemState& state, const SphereFrames& frames,
+                                              std::int64_t step) const;
+  /// Installs springs (keyed by ids) as having touched at `step`; unknown keys are an error.
+  void restore_springs(const SystemState& state, const SphereFrames& frames,
+                       const std::vector<ContactSpring>& springs, std::int64_t step);
+
+ private:
+  void build_body_pairs(const SystemState& state);
+  double skin_;
+  std::int64_t builds_ = 0;
+  std::vector<Vec3> built_unwrapped_;
+  std::vector<Quat> built_orientation_;
+  Vec3 built_length_ = Vec3::Zero();
+  double built_tilt_ = 0.0;
+};
+
+}  // namespace superdem

@@ -1,0 +1,36 @@
+#pragma once
+/// World-frame offsets of the contact spheres of every body, refreshed each step (step 5 of the
+/// loop in DESIGN.md). Spheres are derived from the body pose and its Shape, never stored as
+/// particles; only the spheres that can touch another body (Shape::contact_spheres) appear.
+#include <cstdint>
+#include <vector>
+
+#include "state/system_state.hpp"
+
+namespace superdem {
+
+/// R(q) d and the radius of one contact sphere, packed in 32 bytes for gathers.
+struct alignas(32) SphereOffset {
+  double x, y, z, radius;
+};
+
+struct SphereFrames {
+  std::vector<int> first;             ///< per body slot: first global contact-sphere index (size N + 1)
+  std::vector<int> sphere_in_shape;   ///< per global contact sphere: its index in the shape
+  std::vector<SphereOffset> offset;   ///< per global contact sphere: R(q) d (space frame) and r
+  std::vector<Vec3> angular_velocity; ///< per body: space-frame omega = R I^-1 R^T L
+
+  /// Rebuilds the index arrays when the bodies or their shapes change.
+  void layout(const SystemState& state);
+  /// Recomputes offsets and angular velocities from the current poses.
+  void update(const SystemState& state);
+};
+
+/// Space-frame angular velocity of a body from its space-frame angular momentum.
+inline Vec3 angular_velocity_of(const Shape& shape, const Quat& q, const Vec3& angular_momentum) {
+  if (shape.isotropic) return angular_momentum / shape.inertia().x();
+  const Vec3 body = q.conjugate() * angular_momentum;
+  return q * body.cwiseQuotient(shape.inertia());
+}
+
+}  // namespace superdem

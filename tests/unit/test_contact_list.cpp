@@ -1,0 +1,131 @@
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+#include <tuple>
+
+#include "boundary/periodic.hpp"
+#include "math/quaternion.hpp"
+#include "neighbor/contact_list.hpp"
+#include "../support.hpp"
+
+using namespace superdem;
+
+namespace {
+
+using PairSet = std::set<std::tuple<int, int, int, int>>;  // body i, body j, sphere a, sphere b
+
+/// Every sphere pair of different bodies closer than r_a + r_b + extra, by brute force over
+/// the spheres' own minimum images (independent of the list's body-level reasoning).
+PairSet brute_force(const SystemState& s, double extra) {
+  PairSet out;
+  const Bodies& b = s.bodies;
+  for (std::size_t i = 0; i < b.size(); ++i)
+    for (std::size_t j = i + 1; j < b.size(); ++j) {
+      const Shape& si = s.shapes[b.shape[i]];
+      const Shape& sj = s.shapes[b.shape[j]];
+      for (int a : si.contact_spheres)
+        for (int c : sj.contact_spheres) {
+          const Vec3 xa = b.position[i] + b.orientation[i] * si.spheres[a].centre;
+          const Vec3 xc = b.position[j] + b.orientation[j] * sj.spheres[c].centre;
+          Vec3 d = xa - xc;
+          for (int k = 0; k < 3; ++k) d(k) -= std::nearbyint(d(k) / s.box.length(k)) * s.box.length(k);
+          const double cut = si.spheres[a].radius + sj.spheres[c].radius + extra;
+          if (d.norm() < cut) out.insert({(int)i, (int)j, a, c});
+        }
+    }
+  return out;
+}
+
+PairSet listed(const SystemState& s, const SphereFrames& f, const ContactList& l, bool touching_only) {
+  PairSet out;
+  for (std::size_t c = 0; c < l.sphere_a.size(); ++c) {
+    const BodyPair& bp = l.body_pairs[l.pair_of[c]];
+    if (touching_only) {
+      const SphereOffset& a = f.offset[l.sphere_a[c]];
+      const SphereOffset& b = f.offset[l.sphere_b[c]];
+      const Vec3 d = minimum_image(s.box, s.bodies.position[bp.i] - s.bodies.position[bp.j]) + Vec3(a.x, a.y, a.z) -
+                     Vec3(b.x, b.y, b.z);
+      if (d.norm() >= a.radius + b.radius) continue;
+    }
+    out.insert({bp.i, bp.j, f.sphere_in_shape[l.sphere_a[c]], f.sphere_in_shape[l.sphere_b[c]]});
+  }
+  return out;
+}
+
+SystemState random_packing(int n, double length, unsigned seed) {
+  const Shape s3 = scenes::anchor_clump("superball_s3");
+  SystemState s;
+  s.shapes = {s3};
+  s.box.length = Vec3::Constant(length);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, length);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int k = 0; k < n; ++k) {
+    Quat q(g(rng), g(rng), g(rng), g(rng));
+    q.normalize();
+    // Bodies overlap freely here: the list must be right for any configuration.
+    s.bodies.add(k + 1, 0, Vec3(u(rng), u(rng), u(rng)), q, Vec3::Zero(), Vec3::Zero());
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(ContactList, EqualsBruteForcePairByPairAcrossPeriodicBoundaries) {
+  SystemState s = random_packing(60, 9.0, 3);  // dense enough that many pairs cross the boundary
+  const double skin = 0.15;
+  SphereFrames f;
+  f.layout(s);
+  f.update(s);
+  ContactList list(skin);
+  list.build(s, f, -1);
+  const PairSet expected_candidates = brute_force(s, skin);
+  const PairSet got = listed(s, f, list, false);
+  EXPECT_EQ(got, expected_candidates);
+  EXPECT_EQ(listed(s, f, list, true), brute_force(s, 0.0));
+  // Some listed pairs must really cross the boundary for this test to mean anything.
+  int crossing = 0;
+  for (const BodyPair& bp : list.body_pairs)
+    if ((s.bodies.position[bp.i] - s.bodies.position[bp.j]).cwiseAbs().maxCoeff() > 4.5) ++crossing;
+  EXPECT_GT(crossing, 10);
+}
+
+TEST(ContactList, CellBinningMatchesBruteForceInALargeBox) {
+  SystemState s = random_packing(400, 24.0, 5);  // >= 3 cells per axis: the binned path
+  SphereFrames f;
+  f.layout(s);
+  f.update(s);
+  ContactList list(0.1);
+  list.build(s, f, -1);
+  EXPECT_EQ(listed(s, f, list, false), brute_force(s, 0.1));
+}
+
+TEST(ContactList, StaysCompleteUntilItAsksForARebuild) {
+  SystemState s = random_packing(60, 9.0, 11);
+  const double skin = 0.2;
+  SphereFrames f;
+  f.layout(s);
+  f.update(s);
+  ContactList list(skin);
+  list.build(s, f, -1);
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> g(0.0, 1.0);
+  int checked = 0;
+  for (int move = 0; move < 200; ++move) {
+    for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+      s.bodies.position[b] += 0.004 * Vec3(g(rng), g(rng), g(rng));
+      s.bodies.orientation[b] = rotation_quaternion(0.004 * Vec3(g(rng), g(rng), g(rng))) * s.bodies.orientation[b];
+    }
+    wrap_into_box(s.box, s.bodies);
+    f.update(s);
+    if (list.needs_rebuild(s)) break;
+    // Every touching pair must be a candidate.
+    const PairSet touching = brute_force(s, 0.0);
+    const PairSet candidates = listed(s, f, list, false);
+    for (const auto& t : touching) ASSERT_TRUE(candidates.count(t)) << "move " << move;
+    ++checked;
+  }
+  EXPECT_GT(checked, 3);
+  EXPECT_LT(checked, 200);  // it did ask for a rebuild eventually
+}
