@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(superdem VERSION 0.1.0 LANGUAGES CXX)
+project(superdem VERSION 0.1.0 LANGUAGES C CXX)
 
 # Dependencies come from Debian 12's archive (cmake/bootstrap.sh installs them).
 set(CMAKE_CXX_STANDARD 20)
@@ -23,6 +23,10 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
+# Debian's parallel HDF5 (the Open MPI build): checkpoints are written with its C API.
+set(HDF5_PREFER_PARALLEL TRUE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(MPI REQUIRED COMPONENTS C)
 
 execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} describe --always --dirty --tags
                 OUTPUT_VARIABLE SUPERDEM_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
@@ -39,8 +43,9 @@ target_compile_options(superdem_lib PUBLIC -Wall -Wextra ${SUPERDEM_OPT_FLAGS})
 target_compile_definitions(superdem_lib PUBLIC
   SUPERDEM_VERSION="${PROJECT_VERSION}+${SUPERDEM_GIT}"
   SUPERDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_include_directories(superdem_lib SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(superdem_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-                      CLI11::CLI11 fmt::fmt Threads::Threads)
+                      CLI11::CLI11 fmt::fmt Threads::Threads ${HDF5_C_LIBRARIES} MPI::MPI_C)
 
 add_executable(superdem src/cli/main.cpp)
 target_link_libraries(superdem PRIVATE superdem_lib)
@@ -63,7 +68,13 @@ function(superdem_test_binary name label)
 endfunction()
 superdem_test_binary(superdem_unit_tests unit ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
 superdem_test_binary(superdem_validation_tests validation ${CMAKE_SOURCE_DIR}/tests/validation/*.cpp)
+superdem_test_binary(superdem_restart_tests restart ${CMAKE_SOURCE_DIR}/tests/restart/*.cpp)
 superdem_test_binary(superdem_slow_tests slow ${CMAKE_SOURCE_DIR}/tests/slow/*.cpp)
+
+# The headless renderer (OSMesa + libpng), its own library, command and tests.
+if(EXISTS ${CMAKE_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()
 
 # Benchmarks (never timed tests).
 file(GLOB SUPERDEM_PERF_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/perf/*.cpp)

@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
-# Installs every dependency of superdem from Debian 12's archive (idempotent), then configures
-# and builds a Release tree in build/. Run as root on a fresh machine; re-running is cheap.
-#   bash cmake/bootstrap.sh            # deps + build
-#   SUPERDEM_NO_BUILD=1 bash cmake/bootstrap.sh   # deps only
+# Sets superdem up on a Debian 12 machine and runs one thing. Idempotent: installs only the
+# Debian packages that are missing (as root), configures and builds a Release tree in build/.
+#
+#   bash cmake/bootstrap.sh demo    # set up, build, run the demo (minutes)
+#   bash cmake/bootstrap.sh test    # set up, build, run the test suite (all but the `slow` label)
+#   bash cmake/bootstrap.sh build   # set up and build only
+#   bash cmake/bootstrap.sh deps    # install the packages only
 set -euo pipefail
+action=${1:-build}
 here=$(cd "$(dirname "$0")/.." && pwd)
+cd "$here"
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git ca-certificates
   libeigen3-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libopenmpi-dev openmpi-bin libhdf5-openmpi-dev hdf5-tools
   libosmesa6-dev libpng-dev gnuplot-nox
@@ -19,13 +24,33 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -gt 0 ]; then
   if [ "$(id -u)" -ne 0 ]; then
-    echo "bootstrap: missing packages (${missing[*]}); run as root to install them" >&2
+    echo "bootstrap: missing Debian packages: ${missing[*]} (run as root to install them)" >&2
     exit 1
   fi
+  echo "bootstrap: installing ${missing[*]}"
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
-[ "${SUPERDEM_NO_BUILD:-0}" = 1 ] && exit 0
-cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$here/build" -j"$(nproc)"
+[ "$action" = deps ] && exit 0
+
+jobs=$(nproc)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$jobs"
+
+# Open MPI refuses root unless told; more ranks than cores need oversubscription.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+
+case "$action" in
+  build) ;;
+  demo)
+    build/superdem run campaigns/cases/demo.json --output results/demo --overwrite
+    ;;
+  test)
+    ctest --test-dir build -LE slow --output-on-failure -j"$jobs"
+    ;;
+  *)
+    echo "bootstrap: unknown action \"$action\" (demo, test, build or deps)" >&2
+    exit 2
+    ;;
+esac

@@ -116,7 +116,8 @@ double run_lammps(const Scene& sc, const std::string& anchors, std::int64_t step
   }
   const pid_t pid = fork();
   if (pid == 0) {
-    if (chdir(work.c_str()) != 0) _exit(127);
+    // The dense deck includes in.contacts from its own folder; everything it writes goes to `work`.
+    if (chdir(deck.parent_path().c_str()) != 0) _exit(127);
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -157,7 +158,7 @@ int bench_command(int argc, char** argv) {
   std::string anchors = std::string(SUPERDEM_SOURCE_DIR) + "/../shared/anchors/lammps";
   std::vector<std::string> only;
   int repeats = 3;
-  double scale = 1.0, skin = 0.05, lammps_skin = 0.2;
+  double scale = 1.0, skin = 0.02, lammps_skin = 0.2;
   bool no_lammps = false;
   std::string json_out;
   app.add_option("--anchors", anchors, "the anchors folder (decks, states, clumps)");

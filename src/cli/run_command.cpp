@@ -1,6 +1,9 @@
-// superdem run CASE.json: one simulation, logged, with its result written to the output folder.
+// superdem run CASE.json [--restart FILE] [-o DIR]: one simulation, logged, checkpointed and
+// resumable. A plain `run` in a folder that holds checkpoints resumes from the newest good one.
+// Exit codes: 0 finished; 2 bad input; 75 stopped by SIGTERM/SIGINT after writing a checkpoint.
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -10,10 +13,17 @@
 #include "io/case_config.hpp"
 #include "io/error.hpp"
 #include "io/json_reader.hpp"
+#include "io/run_folder.hpp"
+#include "io/snapshot.hpp"
 
 namespace superdem {
 
 namespace {
+
+volatile std::sig_atomic_t stop_requested = 0;
+extern "C" void request_stop(int) { stop_requested = 1; }
+
+constexpr int exit_stopped = 75;  // EX_TEMPFAIL: try again (resume) later
 
 nlohmann::json observation_json(const Observation& o) {
   return {{"step", o.step},
@@ -28,96 +38,155 @@ nlohmann::json observation_json(const Observation& o) {
           {"momentum", {o.momentum.x(), o.momentum.y(), o.momentum.z()}}};
 }
 
-void log_line(std::FILE* out, const Observation& o) {
-  fmt::print(out, "{:>10} {:>12.6g} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e} {:>9} {:>9}\n", o.step, o.time,
-             o.kinetic.translational, o.kinetic.rotational, o.elastic_energy, o.pressure, o.sphere_contacts,
-             o.body_contacts);
+std::string log_line(const Observation& o) {
+  return fmt::format("{:>10} {:>12.6g} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e} {:>9} {:>9}\n", o.step, o.time,
+                     o.kinetic.translational, o.kinetic.rotational, o.elastic_energy, o.pressure, o.sphere_contacts,
+                     o.body_contacts);
+}
+
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream f(partial);
+    f << text;
+    if (!f) throw Error(partial, "cannot write");
+  }
+  std::filesystem::rename(partial, path);
 }
 
 }  // namespace
 
 int run_command(int argc, char** argv) {
-  CLI::App app{"Run one simulation case", "superdem run"};
-  std::string case_file, output;
+  CLI::App app{"Run one simulation case (resumes from the output folder's newest good checkpoint)", "superdem run"};
+  std::string case_file, output, restart;
   bool overwrite = false;
   app.add_option("case", case_file, "the case JSON file")->required();
   app.add_option("-o,--output", output, "output folder (default: results/<case name>)");
-  app.add_flag("--overwrite", overwrite, "replace an existing result in the output folder");
+  app.add_option("--restart", restart, "continue from this checkpoint file");
+  app.add_flag("--overwrite", overwrite, "start afresh, replacing the folder's result, log and checkpoints");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  // Every input is checked before anything is written.
   const nlohmann::json json = read_json_file(case_file);
   const std::string base = std::filesystem::path(case_file).parent_path().string();
-  CaseConfig config = read_case(json, base.empty() ? "." : base);
+  const CaseConfig config = read_case(json, base.empty() ? "." : base);
+  const std::string digest = case_digest(config);
   if (output.empty()) output = "results/" + config.name;
-  const std::filesystem::path out_dir(output);
-  const std::filesystem::path result_file = out_dir / "result.json";
-  if (std::filesystem::exists(result_file) && !overwrite)
-    throw Error(result_file.string(), "a result exists already; pass --overwrite to replace it");
+  const RunFolder folder(output);
+  if (std::filesystem::exists(folder.file("result.json")) && !overwrite)
+    throw Error(folder.file("result.json"), "this case has finished already; pass --overwrite to run it again");
 
-  SystemState state = initial_state(config);  // all input checked before anything is written
-  Simulation sim(std::move(state), config.settings);
-  std::filesystem::create_directories(out_dir);
-  {
-    std::ofstream resolved(out_dir / "case.json");
-    resolved << config.resolved.dump(2) << "\n";
+  std::optional<Checkpoint> resumed;
+  std::vector<std::string> refusals;
+  if (!restart.empty()) {
+    resumed = read_checkpoint(restart, digest);
+  } else if (!overwrite) {
+    resumed = folder.newest_good_checkpoint(digest, refusals);
+    if (!resumed && !refusals.empty())
+      throw Error(folder.checkpoint_folder(), fmt::format("no checkpoint here can be used ({}); move them away or pass "
+                                                          "--overwrite to start afresh",
+                                                          fmt::join(refusals, "; ")));
   }
-  std::FILE* log = std::fopen((out_dir / "log.txt").string().c_str(), "w");
-  if (!log) throw Error((out_dir / "log.txt").string(), "cannot write the log");
+  if (resumed && resumed->state.step > config.steps)
+    throw Error(restart.empty() ? folder.path() : restart,
+                fmt::format("the checkpoint is at step {}, past the case's {} steps", resumed->state.step, config.steps));
+  SystemState state = resumed ? std::move(resumed->state) : initial_state(config);
+  Simulation sim(std::move(state), config.settings);
+
+  if (overwrite) {
+    for (const char* name : {"result.json", "log.txt"}) std::filesystem::remove(folder.file(name));
+    std::filesystem::remove_all(folder.checkpoint_folder());
+    std::filesystem::remove_all(folder.snapshot_folder());
+  }
+  std::filesystem::create_directories(folder.path());
+  write_atomically(folder.file("case.json"), config.resolved.dump(2) + "\n");
   std::size_t spheres = 0;
   for (int s : sim.state().bodies.shape) spheres += sim.state().shapes[s].spheres.size();
-  const std::string header = fmt::format(
-      "# superdem {} case {}: {} bodies, {} spheres, dt {:.6g} (t_c/{:.1f}), {} steps, box {:.6g} x {:.6g} x {:.6g}\n"
-      "#{:>9} {:>12} {:>13} {:>13} {:>13} {:>13} {:>9} {:>9}\n",
-      SUPERDEM_VERSION, config.name, sim.state().bodies.size(), spheres, config.settings.dt,
-      config.resolved["contact_time"].get<double>() / config.settings.dt, config.steps, sim.state().box.length.x(),
-      sim.state().box.length.y(), sim.state().box.length.z(), "step", "time", "KE_trans", "KE_rot", "E_elastic",
-      "pressure", "contacts", "bodypairs");
-  for (std::FILE* f : {stdout, log}) fmt::print(f, "{}", header);
-  nlohmann::json series = nlohmann::json::array();
-  auto record = [&](const Observation& o) {
+  std::string header;
+  if (resumed) {
+    folder.truncate_log_after(sim.state().step);
+    for (const std::string& r : refusals) header += "# refused checkpoint: " + r + "\n";
+    header += fmt::format("# resumed at step {} from a checkpoint of superdem {}\n", sim.state().step,
+                          resumed->info.code_version);
+  } else {
+    header = fmt::format(
+        "# superdem {} case {}: {} bodies, {} spheres, dt {:.6g} (t_c/{:.1f}), {} steps, box {:.6g} x {:.6g} x {:.6g}\n"
+        "#{:>9} {:>12} {:>13} {:>13} {:>13} {:>13} {:>9} {:>9}\n",
+        SUPERDEM_VERSION, config.name, sim.state().bodies.size(), spheres, config.settings.dt,
+        config.resolved["contact_time"].get<double>() / config.settings.dt, config.steps, sim.state().box.length.x(),
+        sim.state().box.length.y(), sim.state().box.length.z(), "step", "time", "KE_trans", "KE_rot", "E_elastic",
+        "pressure", "contacts", "bodypairs");
+  }
+  std::FILE* log = std::fopen(folder.file("log.txt").c_str(), resumed ? "a" : "w");
+  if (!log) throw Error(folder.file("log.txt"), "cannot write the log");
+  auto emit = [&](const std::string& text) {
     for (std::FILE* f : {stdout, log}) {
-      log_line(f, o);
+      std::fputs(text.c_str(), f);
       std::fflush(f);
     }
-    series.push_back(observation_json(o));
   };
-  record(sim.observe());
+  emit(header);
+  if (!resumed) emit(log_line(sim.observe()));
+
+  const CheckpointInfo info{SUPERDEM_VERSION, config.resolved.dump(), digest, "{}"};
+  auto checkpoint = [&] { return folder.write_checkpoint_verified(sim.snapshot(), info, config.checkpoint_keep); };
+  std::vector<SnapshotFrame> frames = list_snapshots(folder.snapshot_folder());
+  std::erase_if(frames, [&](const SnapshotFrame& f) { return f.step > sim.state().step; });
+
+  std::signal(SIGTERM, request_stop);
+  std::signal(SIGINT, request_stop);
   const auto start = std::chrono::steady_clock::now();
-  std::int64_t done = 0;
-  while (done < config.steps) {
-    const std::int64_t chunk = std::min(config.log_interval, config.steps - done);
-    sim.run(chunk);
-    done += chunk;
-    record(sim.observe());
+  auto last_checkpoint = start;
+  const std::int64_t first_step = sim.state().step;
+  while (sim.state().step < config.steps) {
+    sim.step();
+    const std::int64_t step = sim.state().step;
+    if (step % config.log_interval == 0 || step == config.steps) emit(log_line(sim.observe()));
+    if (config.snapshot_every_steps > 0 && step % config.snapshot_every_steps == 0) {
+      frames.push_back(write_snapshot(folder.snapshot_folder(), sim.snapshot(), config.snapshot_contacts));
+      write_xdmf(folder.snapshot_folder(), frames);
+    }
+    const bool by_steps = config.checkpoint_every_steps > 0 && step % config.checkpoint_every_steps == 0;
+    const bool by_clock = config.checkpoint_every_minutes > 0 && step % 64 == 0 &&
+                          std::chrono::steady_clock::now() - last_checkpoint >
+                              std::chrono::duration<double, std::ratio<60>>(config.checkpoint_every_minutes);
+    if (stop_requested) {
+      const std::string file = checkpoint();
+      emit(fmt::format("# stopped by a signal at step {}; checkpoint {}\n", step, file));
+      std::fclose(log);
+      return exit_stopped;
+    }
+    if ((by_steps || by_clock) && step < config.steps) {
+      checkpoint();
+      last_checkpoint = std::chrono::steady_clock::now();
+    }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::int64_t done = sim.state().step - first_step;
+  const std::string final_checkpoint = checkpoint();
   std::fclose(log);
-  nlohmann::json result = {
+  const nlohmann::json result = {
       {"code_version", SUPERDEM_VERSION},
       {"case", config.resolved},
+      {"case_digest", digest},
       {"bodies", sim.state().bodies.size()},
       {"spheres", spheres},
       {"final", observation_json(sim.observe())},
-      {"log", series},
+      {"final_checkpoint", std::filesystem::path(final_checkpoint).filename().string()},
       {"performance",
-       {{"wall_seconds", seconds},
+       {{"wall_seconds_last_segment", seconds},
+        {"steps_last_segment", done},
         {"steps_per_second", done / std::max(seconds, 1e-12)},
         {"sphere_steps_per_second", static_cast<double>(done) * spheres / std::max(seconds, 1e-12)},
         {"list_builds", sim.list_builds()},
         {"candidate_pairs", sim.candidate_pairs()}}}};
-  const std::filesystem::path partial = out_dir / "result.json.partial";
-  {
-    std::ofstream f(partial);
-    f << result.dump(2) << "\n";
-    if (!f) throw Error(partial.string(), "cannot write the result");
-  }
-  std::filesystem::rename(partial, result_file);
+  write_atomically(folder.file("result.json"), result.dump(2) + "\n");
   fmt::print("# {} steps in {:.3f} s: {:.4g} steps/s, {:.4g} sphere-steps/s; result in {}\n", done, seconds,
              done / std::max(seconds, 1e-12), static_cast<double>(done) * spheres / std::max(seconds, 1e-12),
-             result_file.string());
+             folder.file("result.json"));
   return 0;
 }
 

@@ -32,7 +32,7 @@ inline Vec3 contact_force(const ContactParameters& p, const PairGeometry& g, con
 
 ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, ContactList& list,
                              WallContacts& wall_contacts, const ContactParameters& params, double dt,
-                             std::int64_t evaluation, ForcePassOptions options) {
+                             std::int64_t evaluation, ForcePassOptions options, ForceScratch& scratch) {
   const bool observe = options.observe;
   const bool update = options.update_springs;
   Bodies& bodies = state.bodies;
@@ -47,8 +47,10 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
 
   // Per body pair: the minimum-image branch vector and the image's velocity jump (shear).
   const std::size_t n_pairs = list.body_pairs.size();
-  std::vector<Vec3> branch(n_pairs);
-  std::vector<double> jump(n_pairs);
+  std::vector<Vec3>& branch = scratch.branch;
+  std::vector<double>& jump = scratch.jump;
+  branch.resize(n_pairs);
+  jump.resize(n_pairs);
   for (std::size_t p = 0; p < n_pairs; ++p) {
     const BodyPair& bp = list.body_pairs[p];
     const Vec3 raw = bodies.position[bp.i] - bodies.position[bp.j];
@@ -58,8 +60,8 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
 
   // Pass 1: which candidates touch (a tight loop over the whole list).
   const std::size_t n_candidates = list.sphere_a.size();
-  std::vector<std::int32_t> touching;
-  touching.reserve(n_candidates / 16 + 16);
+  std::vector<std::int32_t>& touching = scratch.touching;
+  touching.clear();
   const SphereOffset* offset = frames.offset.data();
   for (std::size_t c = 0; c < n_candidates; ++c) {
     const SphereOffset& a = offset[list.sphere_a[c]];

@@ -27,6 +27,13 @@ struct WallContacts {
   std::map<std::tuple<std::int64_t, std::int32_t, std::int32_t>, Entry> entries;
 };
 
+/// Buffers of the force pass, kept between steps so the hot loop allocates nothing.
+struct ForceScratch {
+  std::vector<Vec3> branch;             ///< per body pair: minimum-image X_i - X_j
+  std::vector<double> jump;             ///< per body pair: x velocity of j's image (sheared box)
+  std::vector<std::int32_t> touching;   ///< candidates that touch now
+};
+
 /// What the observer needs from a force evaluation (filled only when asked: it costs a little).
 struct ContactTotals {
   std::int64_t sphere_contacts = 0;  ///< touching sphere-sphere pairs
@@ -47,6 +54,6 @@ struct ForcePassOptions {
 };
 ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, ContactList& list,
                              WallContacts& wall_contacts, const ContactParameters& params, double dt,
-                             std::int64_t evaluation, ForcePassOptions options);
+                             std::int64_t evaluation, ForcePassOptions options, ForceScratch& scratch);
 
 }  // namespace superdem

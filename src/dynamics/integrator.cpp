@@ -77,8 +77,9 @@ Quat rotate_free(const Shape& shape, const Quat& q, const Vec3& angular_momentum
 void drift(Bodies& bodies, const std::vector<Shape>& shapes, double dt, RotationScheme scheme) {
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     bodies.position[b] += dt * bodies.velocity[b];
-    bodies.orientation[b] =
-        rotate_free(shapes[bodies.shape[b]], bodies.orientation[b], bodies.angular_momentum[b], dt, scheme);
+    const Shape& shape = shapes[bodies.shape[b]];
+    if (shape.orientation_free) continue;
+    bodies.orientation[b] = rotate_free(shape, bodies.orientation[b], bodies.angular_momentum[b], dt, scheme);
   }
 }
 

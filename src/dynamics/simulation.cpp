@@ -31,7 +31,7 @@ Simulation::Simulation(SystemState state, SimulationSettings settings)
   } else {
     // A fresh start: springs start empty and are not advanced by the set-up evaluation.
     compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, settings_.dt, state_.step,
-                   {.update_springs = false, .observe = false});
+                   {.update_springs = false, .observe = false}, scratch_);
     add_gravity();
     state_.forces_current = true;
   }
@@ -49,7 +49,7 @@ void Simulation::step() {
   const std::int64_t evaluation = state_.step + 1;
   frames_.update(state_);                                    // 5
   if (list_.needs_rebuild(state_)) list_.build(state_, frames_, state_.step);  // 4
-  compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, dt, evaluation, {});  // 6
+  compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, dt, evaluation, {}, scratch_);  // 6
   add_gravity();
   kick(bodies, state_.shapes, 0.5 * dt);                     // 7
   state_.step = evaluation;
@@ -73,7 +73,7 @@ Observation Simulation::observe() const {
   WallContacts walls = wall_contacts_;
   // Tag it as the next evaluation so that live springs count, and do not advance them.
   ContactTotals totals = compute_forces(copy, frames_, list, walls, settings_.contact, settings_.dt, state_.step + 1,
-                                        {.update_springs = false, .observe = true});
+                                        {.update_springs = false, .observe = true}, scratch_);
   o.elastic_energy = totals.elastic_energy;
   o.sphere_contacts = totals.sphere_contacts;
   o.body_contacts = totals.body_contacts;

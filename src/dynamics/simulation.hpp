@@ -17,7 +17,7 @@ namespace superdem {
 struct SimulationSettings {
   ContactParameters contact;
   double dt = 1e-4;      ///< time step, in the clock unit of PHYSICS.md §1
-  double skin = 0.05;    ///< Verlet skin, in a
+  double skin = 0.02;    ///< Verlet skin, in a (see README: the dense list scales with it)
   RotationScheme rotation = RotationScheme::no_squish;
   Vec3 gravity = Vec3::Zero();  ///< uniform acceleration on every body, reduced units
 };
@@ -66,6 +66,7 @@ class Simulation {
   SphereFrames frames_;
   ContactList list_;
   WallContacts wall_contacts_;
+  mutable ForceScratch scratch_;
 };
 
 }  // namespace superdem

@@ -105,6 +105,8 @@ Shape make_shape(std::string name, const SphereList& spheres, double mass,
     shape.max_radius = std::max(shape.max_radius, s.radius);
     shape.min_radius = std::min(shape.min_radius, s.radius);
   }
+  shape.orientation_free =
+      isotropic && shape.spheres.size() == 1 && shape.spheres[0].centre.norm() <= 1e-15 * shape.max_radius;
   for (int k : shape.contact_spheres) {
     const Sphere& s = shape.spheres[k];
     shape.bounding_radius = std::max(shape.bounding_radius, s.centre.norm() + s.radius);

@@ -34,6 +34,9 @@ struct Shape {
   double max_radius = 0.0;                  ///< largest sphere radius, in a
   double min_radius = 0.0;                  ///< smallest sphere radius, in a
   bool isotropic = false;                   ///< all three principal moments equal (to 1e-12)
+  /// One sphere at the centre with isotropic inertia: its orientation never affects a contact
+  /// or an energy, so the integrator does not advance it (it stays as given).
+  bool orientation_free = false;
 
   double mass() const { return mass_properties.mass; }
   const Vec3& inertia() const { return mass_properties.principal_moments; }

@@ -8,7 +8,9 @@
 #include <random>
 
 #include "geometry/superball.hpp"
+#include "geometry/union_volume.hpp"
 #include "io/body_states.hpp"
+#include "io/checkpoint.hpp"
 #include "io/json_reader.hpp"
 #include "io/shape_file.hpp"
 
@@ -40,7 +42,7 @@ Shape read_shape(const JsonReader& r, const std::string& base_dir, nlohmann::jso
   if (r.has("s")) s = r.number("s", 2.0, 100.0);
   const std::string default_mass = s ? "ideal" : (clump.mass && clump.inertia ? "file" : "");
   const std::string mass_mode = r.choice_or("mass", default_mass.empty() ? "ideal" : default_mass,
-                                            {"ideal", "file", "explicit"});
+                                            {"ideal", "file", "union", "explicit"});
   resolved["mass"] = mass_mode;
   for (Sphere& sp : clump.spheres) {
     sp.centre *= size;
@@ -48,6 +50,14 @@ Shape read_shape(const JsonReader& r, const std::string& base_dir, nlohmann::jso
   }
   double mass;
   Vec3 moments;
+  if (mass_mode == "union") {
+    // The union of the spheres at density 1, overlaps counted once (geometry/union_volume.hpp).
+    const UnionMoments u = union_moments(clump.spheres);
+    resolved["union_volume"] = u.volume;
+    resolved["union_volume_error"] = u.volume_error;
+    r.finish();
+    return make_shape(name, clump.spheres, u.volume, u.centroid, u.inertia, r.path());
+  }
   if (mass_mode == "ideal") {
     if (!s) throw Error(r.child_path("s"), "mass \"ideal\" needs the superball exponent s (in the case or the file header)");
     resolved["s"] = *s;
@@ -168,8 +178,30 @@ CaseConfig read_case(const nlohmann::json& json, const std::string& base_dir) {
     i.finish();
   }
   out["initial"] = {{"speed", c.initial_speed}, {"spin", c.initial_spin}};
+  if (r.has("checkpoint")) {
+    const JsonReader k = r.object("checkpoint");
+    c.checkpoint_every_steps = k.integer_or("every_steps", 0, 0, 1'000'000'000'000);
+    c.checkpoint_every_minutes = k.number_or("every_minutes", 30.0, 0.0, 1e6);
+    c.checkpoint_keep = static_cast<int>(k.integer_or("keep", 2, 1, 1000));
+    k.finish();
+  }
+  out["checkpoint"] = {{"every_steps", c.checkpoint_every_steps}, {"every_minutes", c.checkpoint_every_minutes},
+                       {"keep", c.checkpoint_keep}};
+  if (r.has("snapshots")) {
+    const JsonReader k = r.object("snapshots");
+    c.snapshot_every_steps = k.integer_or("every_steps", 0, 0, 1'000'000'000'000);
+    c.snapshot_contacts = k.boolean_or("contacts", false);
+    k.finish();
+  }
+  out["snapshots"] = {{"every_steps", c.snapshot_every_steps}, {"contacts", c.snapshot_contacts}};
   r.finish();
   return c;
+}
+
+std::string case_digest(const CaseConfig& config) {
+  nlohmann::json physics = config.resolved;
+  for (const char* key : {"steps", "log_interval", "checkpoint", "snapshots"}) physics.erase(key);
+  return digest_hex(physics.dump());
 }
 
 double lightest_pair_contact_time(const CaseConfig& config) {

@@ -34,8 +34,17 @@ struct CaseConfig {
   std::int64_t log_interval = 1000;
   double initial_speed = 0.0;             ///< rms speed per velocity component of the random start
   double initial_spin = 0.0;              ///< rms angular velocity per component of the random start
+  std::int64_t checkpoint_every_steps = 0;   ///< 0: only on signals and at the end
+  double checkpoint_every_minutes = 30.0;    ///< wall-clock interval (0: off)
+  int checkpoint_keep = 2;                   ///< verified checkpoints kept
+  std::int64_t snapshot_every_steps = 0;     ///< 0: no snapshots
+  bool snapshot_contacts = false;
   nlohmann::json resolved;                ///< the case with every default filled in
 };
+
+/// Digest of what defines a case's physics and start: the resolved case without its run
+/// length and output schedules, so a run may be extended but never resumed by another case.
+std::string case_digest(const CaseConfig& config);
 
 /// Reads and validates a case; relative file names are taken from `base_dir`.
 CaseConfig read_case(const nlohmann::json& json, const std::string& base_dir);

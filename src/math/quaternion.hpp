@@ -9,18 +9,22 @@
 namespace superdem {
 
 /// The rotation by angle |theta| about theta/|theta| (the exponential map), exact for any angle.
-/// Uses sin(x)/x expanded to fourth order below 1e-4 rad so tiny rotations stay accurate.
+/// Below 0.02 rad (every time step of a stable run) cos(h) and sin(h)/h, h = |theta|/2, come
+/// from their Taylor series to h^8: the truncation error, h^10/10!, is under 1e-29, below
+/// rounding, and the step needs no sin or cos.
 inline Quat rotation_quaternion(const Vec3& theta) {
-  const double angle = theta.norm();
-  const double half = 0.5 * angle;
-  double sinc_half;  // sin(half) / angle
-  if (angle < 1e-4) {
-    const double h2 = half * half;
-    sinc_half = 0.5 * (1.0 - h2 / 6.0 + h2 * h2 / 120.0);
+  const double angle2 = theta.squaredNorm();
+  double cos_half, sinc_half;  // cos(h) and sin(h) / |theta|
+  if (angle2 < 4e-4) {
+    const double h2 = 0.25 * angle2;
+    cos_half = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0)));
+    sinc_half = 0.5 * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0))));
   } else {
-    sinc_half = std::sin(half) / angle;
+    const double angle = std::sqrt(angle2);
+    cos_half = std::cos(0.5 * angle);
+    sinc_half = std::sin(0.5 * angle) / angle;
   }
-  return Quat(std::cos(half), sinc_half * theta.x(), sinc_half * theta.y(), sinc_half * theta.z());
+  return Quat(cos_half, sinc_half * theta.x(), sinc_half * theta.y(), sinc_half * theta.z());
 }
 
 /// Rotation angle (radians, in [0, pi]) between two orientations.

@@ -29,7 +29,8 @@ ContactTotals one_evaluation(SystemState& s, const ContactParameters& p) {
   ContactList list(0.1);
   list.build(s, frames, -1);
   WallContacts walls;
-  return compute_forces(s, frames, list, walls, p, 1e-4, 0, {.update_springs = true, .observe = true});
+  ForceScratch scratch;
+  return compute_forces(s, frames, list, walls, p, 1e-4, 0, {.update_springs = true, .observe = true}, scratch);
 }
 
 }  // namespace
