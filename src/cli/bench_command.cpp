@@ -131,8 +131,9 @@ double run_lammps(const Scene& sc, const std::string& anchors, std::int64_t step
   static const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps)");
   double seconds = 0;
   std::smatch m;
+  // The decks also run zero-step segments (contact counts): take the timed one.
   while (std::getline(in, line))
-    if (std::regex_search(line, m, loop)) seconds = std::stod(m[1]);
+    if (std::regex_search(line, m, loop) && std::stoll(m[2]) == steps) seconds = std::stod(m[1]);
   return seconds > 0 ? steps / seconds : 0.0;
 }
 

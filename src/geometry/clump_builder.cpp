@@ -17,27 +17,46 @@ namespace superdem {
 namespace {
 
 /// The stratum of the chamber 0 <= z <= y <= x a generator lives on, which fixes its orbit size.
-enum class OrbitType { origin, axis, face_diagonal, body_diagonal, mirror_z0, mirror_yz, mirror_xy, general };
+enum class OrbitType {
+  origin,
+  axis,
+  face_diagonal,
+  body_diagonal,
+  mirror_z0,
+  mirror_yz,
+  mirror_xy,
+  general
+};
 
 int orbit_size(OrbitType t) {
   switch (t) {
-    case OrbitType::origin: return 1;
-    case OrbitType::axis: return 6;
-    case OrbitType::face_diagonal: return 12;
-    case OrbitType::body_diagonal: return 8;
-    case OrbitType::general: return 48;
-    default: return 24;
+    case OrbitType::origin:
+      return 1;
+    case OrbitType::axis:
+      return 6;
+    case OrbitType::face_diagonal:
+      return 12;
+    case OrbitType::body_diagonal:
+      return 8;
+    case OrbitType::general:
+      return 48;
+    default:
+      return 24;
   }
 }
 
 int degrees_of_freedom(OrbitType t) {
   switch (t) {
-    case OrbitType::origin: return 0;
+    case OrbitType::origin:
+      return 0;
     case OrbitType::axis:
     case OrbitType::face_diagonal:
-    case OrbitType::body_diagonal: return 1;
-    case OrbitType::general: return 3;
-    default: return 2;
+    case OrbitType::body_diagonal:
+      return 1;
+    case OrbitType::general:
+      return 3;
+    default:
+      return 2;
   }
 }
 
@@ -47,14 +66,22 @@ Vec3 stratum_point(OrbitType t, const std::array<double, 3>& p) {
   const double v = std::min(std::abs(p[1]), u);
   const double w = std::min(std::abs(p[2]), v);
   switch (t) {
-    case OrbitType::origin: return Vec3::Zero();
-    case OrbitType::axis: return {u, 0, 0};
-    case OrbitType::face_diagonal: return {u, u, 0};
-    case OrbitType::body_diagonal: return {u, u, u};
-    case OrbitType::mirror_z0: return {u, v, 0};
-    case OrbitType::mirror_yz: return {u, v, v};
-    case OrbitType::mirror_xy: return {u, u, v};
-    case OrbitType::general: return {u, v, w};
+    case OrbitType::origin:
+      return Vec3::Zero();
+    case OrbitType::axis:
+      return {u, 0, 0};
+    case OrbitType::face_diagonal:
+      return {u, u, 0};
+    case OrbitType::body_diagonal:
+      return {u, u, u};
+    case OrbitType::mirror_z0:
+      return {u, v, 0};
+    case OrbitType::mirror_yz:
+      return {u, v, v};
+    case OrbitType::mirror_xy:
+      return {u, u, v};
+    case OrbitType::general:
+      return {u, v, w};
   }
   return Vec3::Zero();
 }
@@ -84,8 +111,11 @@ Orbit make_orbit(OrbitType t, const std::array<double, 3>& p, double s, double a
 class CoverageGrid {
  public:
   CoverageGrid(double s, double a, int cells_per_a, bool chamber)
-      : chamber_(chamber), delta_(a / cells_per_a), n_(chamber ? cells_per_a : 2 * cells_per_a),
-        origin_(chamber ? 0.0 : -a), state_(std::size_t(n_) * n_ * n_, 0) {
+      : chamber_(chamber),
+        delta_(a / cells_per_a),
+        n_(chamber ? cells_per_a : 2 * cells_per_a),
+        origin_(chamber ? 0.0 : -a),
+        state_(std::size_t(n_) * n_ * n_, 0) {
     const double cell = delta_ * delta_ * delta_;
     for (int i = 0; i < n_; ++i) {
       for (int j = 0; j < n_; ++j) {
@@ -137,7 +167,8 @@ class CoverageGrid {
 
  private:
   Vec3 point(int i, int j, int k) const {
-    return {origin_ + (i + 0.5) * delta_, origin_ + (j + 0.5) * delta_, origin_ + (k + 0.5) * delta_};
+    return {origin_ + (i + 0.5) * delta_, origin_ + (j + 0.5) * delta_,
+            origin_ + (k + 0.5) * delta_};
   }
   std::size_t index(int i, int j, int k) const { return (std::size_t(i) * n_ + j) * n_ + k; }
 
@@ -164,6 +195,7 @@ class SymmetricBuilder {
         polish(0.02 * o_.a, 1e-3 * o_.a);
       }
       polish(4e-3 * o_.a, 2e-6 * o_.a);
+      prune();
       reduce();
     } else {
       while (add_best(o_.max_spheres - count())) polish(0.02 * o_.a, 1e-3 * o_.a);
@@ -270,10 +302,35 @@ class SymmetricBuilder {
     return exact_fill(orbits);
   }
 
+  /// Removes orbits (largest first, later ones first among equals) while, after re-polishing,
+  /// the target fill still holds.
+  void prune() {
+    bool removed = true;
+    while (removed && orbits_.size() > 1) {
+      removed = false;
+      std::vector<std::size_t> order(orbits_.size());
+      for (std::size_t i = 0; i < order.size(); ++i) order[i] = order.size() - 1 - i;
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+        return orbit_size(orbits_[x].type) > orbit_size(orbits_[y].type);
+      });
+      for (const std::size_t i : order) {
+        std::vector<Orbit> trial = orbits_;
+        trial.erase(trial.begin() + i);
+        const double f = trial_fill(trial);
+        if (f >= o_.target_fill + fill_margin) {
+          orbits_ = trial;
+          fill_ = f;
+          removed = true;
+          break;
+        }
+      }
+    }
+  }
+
   /// Coarse polish first; the fine one only when the target is within reach.
   double trial_fill(std::vector<Orbit>& orbits) const {
-    const double coarse = polish_orbits(orbits, 0.02 * o_.a, 1e-3 * o_.a);
-    if (coarse < o_.target_fill - 2e-3) return coarse;
+    const double coarse = polish_orbits(orbits, 0.02 * o_.a, 4e-3 * o_.a);
+    if (coarse < o_.target_fill - 1.5e-3) return coarse;
     return polish_orbits(orbits, 4e-3 * o_.a, 2e-6 * o_.a);
   }
 
@@ -299,14 +356,15 @@ class SymmetricBuilder {
     return true;
   }
 
-  /// Structure moves that lower the count while the target still holds: remove one orbit, or
-  /// replace it by one or two orbits of fewer spheres in all (new ones placed greedily, then
-  /// everything re-polished). Largest orbits are tried first; the first success is kept and the
-  /// search restarts from it, until no move succeeds.
+  /// Structure moves that lower the count while the target still holds: replace one orbit by
+  /// none, one or two orbits of fewer spheres in all (new ones placed greedily, then everything
+  /// re-polished). Moves are tried lowest resulting count first; the first that holds the target
+  /// is kept and the search restarts from it, until no move succeeds or the budget is spent.
   void reduce() {
     static constexpr std::array<OrbitType, 8> types{
-        OrbitType::origin,    OrbitType::axis,      OrbitType::body_diagonal, OrbitType::face_diagonal,
-        OrbitType::mirror_z0, OrbitType::mirror_yz, OrbitType::mirror_xy,     OrbitType::general};
+        OrbitType::origin,        OrbitType::axis,      OrbitType::body_diagonal,
+        OrbitType::face_diagonal, OrbitType::mirror_z0, OrbitType::mirror_yz,
+        OrbitType::mirror_xy,     OrbitType::general};
     // Replacement sets, the largest totals first (most likely to hold the target).
     std::vector<std::vector<OrbitType>> sets{{}};
     for (std::size_t i = 0; i < types.size(); ++i) {
@@ -318,34 +376,42 @@ class SymmetricBuilder {
       for (const OrbitType t : set) n += orbit_size(t);
       return n;
     };
-    std::stable_sort(sets.begin(), sets.end(), [&](const auto& x, const auto& y) { return total(x) > total(y); });
+    std::stable_sort(sets.begin(), sets.end(),
+                     [&](const auto& x, const auto& y) { return total(x) > total(y); });
     bool reduced = true;
     while (reduced && trials_ < max_trials) {
       reduced = false;
-      std::vector<std::size_t> order(orbits_.size());
-      for (std::size_t i = 0; i < order.size(); ++i) order[i] = order.size() - 1 - i;
-      std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
-        return orbit_size(orbits_[x].type) > orbit_size(orbits_[y].type);
-      });
-      for (const std::size_t i : order) {
+      // Every move, the lowest resulting count first; the first that holds the target wins.
+      struct Move {
+        std::size_t orbit;
+        const std::vector<OrbitType>* set;
+        int count;
+      };
+      std::vector<Move> moves;
+      const int n = count();
+      for (std::size_t i = orbits_.size(); i-- > 0;) {
         const int removed = orbit_size(orbits_[i].type);
         for (const auto& set : sets) {
-          if (total(set) >= removed || trials_ >= max_trials) continue;
-          std::vector<Orbit> trial = orbits_;
-          trial.erase(trial.begin() + i);
-          bool placed = true;
-          for (const OrbitType t : set) placed = placed && add_best_of_type(trial, t);
-          if (!placed) continue;
-          ++trials_;
-          const double f = trial_fill(trial);
-          if (f >= o_.target_fill + fill_margin) {
-            orbits_ = trial;
-            fill_ = f;
-            reduced = true;
-            break;
-          }
+          if (total(set) < removed) moves.push_back({i, &set, n - removed + total(set)});
         }
-        if (reduced) break;
+      }
+      std::stable_sort(moves.begin(), moves.end(),
+                       [](const Move& x, const Move& y) { return x.count < y.count; });
+      for (const Move& move : moves) {
+        if (trials_ >= max_trials) break;
+        std::vector<Orbit> trial = orbits_;
+        trial.erase(trial.begin() + move.orbit);
+        bool placed = true;
+        for (const OrbitType t : *move.set) placed = placed && add_best_of_type(trial, t);
+        if (!placed) continue;
+        ++trials_;
+        const double f = trial_fill(trial);
+        if (f >= o_.target_fill + fill_margin) {
+          orbits_ = trial;
+          fill_ = f;
+          reduced = true;
+          break;
+        }
       }
     }
   }
@@ -365,13 +431,17 @@ class SymmetricBuilder {
 BuiltClump build_unsymmetric(const ClumpOptions& o) {
   const double volume = superball_volume(o.s, o.a);
   CoverageGrid grid(o.s, o.a, 32, false);
+  // Off-centre variant: no sphere may be larger than the first, else one central sphere would
+  // swallow the body (s = 2) and the variant would not differ from the plain clump.
+  const Vec3 first = o.offset * o.a;
+  const double cap = o.variant == ClumpVariant::offcentre ? safe_radius(first, o.s, o.a) : 1e300;
   std::vector<Sphere> candidates;
   const int per_a = 16;
   for (int i = -per_a; i <= per_a; ++i) {
     for (int j = -per_a; j <= per_a; ++j) {
       for (int k = -per_a; k <= per_a; ++k) {
         const Vec3 c = Vec3(i, j, k) * (o.a / per_a);
-        const double r = safe_radius(c, o.s, o.a);
+        const double r = std::min(cap, safe_radius(c, o.s, o.a));
         if (r > 0.02 * o.a) candidates.push_back({c, r});
       }
     }
@@ -382,12 +452,13 @@ BuiltClump build_unsymmetric(const ClumpOptions& o) {
     grid.visit(sphere.centre, sphere.radius, true);
   };
   if (o.variant == ClumpVariant::offcentre) {
-    add({o.offset * o.a, safe_radius(o.offset * o.a, o.s, o.a)});
+    add({first, cap});
   }
   using Entry = std::pair<double, int>;  // (gain bound, -index): ties go to the lower index
   std::priority_queue<Entry> queue;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
-    queue.push({grid.visit(candidates[i].centre, candidates[i].radius, false), -int(i)});
+    // The sphere's own volume bounds its gain; exact gains are computed only when popped.
+    queue.push({4.0 / 3.0 * std::numbers::pi * std::pow(candidates[i].radius, 3), -int(i)});
   }
   double fill = 0.0;
   auto done = [&]() {
@@ -414,7 +485,8 @@ BuiltClump build_unsymmetric(const ClumpOptions& o) {
 }  // namespace
 
 void validate(const ClumpOptions& o) {
-  if (!(o.s >= 2.0) || !std::isfinite(o.s)) throw Error("--s", "the exponent s must be finite and >= 2");
+  if (!(o.s >= 2.0) || !std::isfinite(o.s))
+    throw Error("--s", "the exponent s must be finite and >= 2");
   if (!(o.a > 0.0) || !std::isfinite(o.a)) throw Error("--size", "the half-width a must be > 0");
   const bool by_fill = o.target_fill != 0.0, by_count = o.max_spheres != 0;
   if (by_fill == by_count) throw Error("--fill", "give exactly one of --fill and --spheres");

@@ -11,9 +11,10 @@
 /// generator lies on). A greedy adds the orbit with the most new union volume per sphere
 /// (from a sampled coverage of the chamber); then a compass search polishes every generator's
 /// position on its stratum, radius tied to the inscribed radius (a larger sphere never covers
-/// less), with the exact union volume (union_volume.hpp) as objective; finally orbits are pruned
-/// while the target still holds. Non-symmetric builds (and the off-centre variant "2*", whose
-/// first sphere is placed off the centre) use a lazy greedy over single spheres.
+/// less), with the exact union volume (union_volume.hpp) as objective; finally orbits are removed,
+/// or replaced by orbits of fewer spheres, while the target still holds. Non-symmetric builds (and
+/// the off-centre variant "2*", whose first sphere is placed off the centre and no later sphere may
+/// be larger) use a lazy greedy over single spheres.
 #include <string>
 
 #include "geometry/sphere.hpp"
@@ -23,7 +24,8 @@ namespace superdem {
 
 enum class ClumpVariant {
   centred,    ///< the standard build
-  offcentre,  ///< the first sphere is placed at `offset` (the study's "2*"); implies no symmetry
+  offcentre,  ///< the first sphere is placed at `offset` and caps every later radius (the
+              ///< study's "2*"); implies no symmetry
 };
 
 struct ClumpOptions {

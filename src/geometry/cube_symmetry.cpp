@@ -28,7 +28,9 @@ Vec3 fold_to_chamber(const Vec3& p) {
   return {c[0], c[1], c[2]};
 }
 
-bool in_chamber(const Vec3& p) { return p.z() >= 0.0 && p.y() >= p.z() && p.x() >= p.y(); }
+bool in_chamber(const Vec3& p) {
+  return p.z() >= 0.0 && p.y() >= p.z() && p.x() >= p.y();
+}
 
 SphereList expand_orbits(const SphereList& generators) {
   SphereList spheres;

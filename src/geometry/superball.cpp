@@ -9,7 +9,9 @@ namespace superdem {
 
 namespace {
 
-bool is_sphere(double s) { return s == 2.0; }
+bool is_sphere(double s) {
+  return s == 2.0;
+}
 
 /// φ(n) = n·p − h(n) for n = (1, v, w)/|(1, v, w)|, p folded into 0 <= p_z <= p_y <= p_x.
 double normal_objective(const Vec3& p, double v, double w, double q, double a) {

@@ -235,72 +235,97 @@ bool radical_plane(const Sphere& a, const Sphere& b, Plane& plane) {
   return true;
 }
 
-/// Heights of the points where the line common to planes p and q crosses the sphere.
-void add_line_crossings(const Plane& p, const Plane& q, const Sphere& sphere,
-                        std::vector<double>& z) {
+/// An event of the section topology: a point where surfaces meet, made by `first` (and `second`,
+/// `third` when they are spheres; -1 otherwise).
+struct Event {
+  Vec3 point;
+  int first, second, third;
+};
+
+/// The points where the line common to planes p and q crosses the sphere.
+void add_line_crossings(const Plane& p, const Plane& q, const Sphere& sphere, int i, int j, int k,
+                        std::vector<Event>& events) {
   const Vec3 dir = p.normal.cross(q.normal);
   const double c = p.normal.dot(q.normal), det = 1.0 - c * c;
   if (det < 1e-20) return;
-  const Vec3 x0 = (p.offset - c * q.offset) / det * p.normal + (q.offset - c * p.offset) / det * q.normal;
+  const Vec3 x0 =
+      (p.offset - c * q.offset) / det * p.normal + (q.offset - c * p.offset) / det * q.normal;
   const Vec3 u = dir.normalized(), w = x0 - sphere.centre;
   const double b = u.dot(w), disc = b * b - (w.squaredNorm() - sphere.radius * sphere.radius);
   if (disc <= 0.0) return;
-  z.push_back(x0.z() + (-b - std::sqrt(disc)) * u.z());
-  z.push_back(x0.z() + (-b + std::sqrt(disc)) * u.z());
+  events.push_back({x0 + (-b - std::sqrt(disc)) * u, i, j, k});
+  events.push_back({x0 + (-b + std::sqrt(disc)) * u, i, j, k});
 }
 
-/// A circle in the plane normal to `axis` reaches heights centre_z ± radius sqrt(1 − axis_z²).
-void add_circle_extremes(const Vec3& centre, double radius, const Vec3& axis,
-                         std::vector<double>& z) {
-  const double reach = radius * std::sqrt(std::max(0.0, 1.0 - axis.z() * axis.z()));
-  z.push_back(centre.z() - reach);
-  z.push_back(centre.z() + reach);
+/// The highest and lowest points of a circle (centre, radius, plane normal `axis`).
+void add_circle_extremes(const Vec3& centre, double radius, const Vec3& axis, int i, int j,
+                         std::vector<Event>& events) {
+  Vec3 up = Vec3::UnitZ() - axis.z() * axis;
+  const double norm = up.norm();
+  up = norm > 1e-14 ? Vec3(up / norm) : Vec3::Zero();
+  events.push_back({centre + radius * up, i, j, -1});
+  events.push_back({centre - radius * up, i, j, -1});
 }
 
 /// Heights where the section's topology can change, so that the integrand is smooth between
-/// them: sphere poles; extreme heights of sphere–sphere and sphere–plane circles (two section
+/// them: sphere poles; extreme points of sphere–sphere and sphere–plane circles (two section
 /// curves becoming tangent); and the points common to three surfaces (three spheres, two
 /// spheres and a plane, a sphere and two planes), where a boundary vertex crosses a curve.
+/// An event strictly inside a further sphere is hidden in the union's interior and dropped:
+/// the union boundary, hence the section integrals, are smooth there.
 std::vector<double> breakpoints(const SphereList& spheres, const Domain& domain, double z_min,
                                 double z_max) {
-  std::vector<double> z{z_min, z_max};
+  std::vector<Event> events;
   std::vector<Plane> walls;
   for (const HalfSpace& h : domain.planes) walls.push_back({h.normal, h.offset});
-  const std::size_t n = spheres.size();
-  std::vector<Plane> radical(n * n);
-  std::vector<char> cuts(n * n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) cuts[i * n + j] = radical_plane(spheres[i], spheres[j], radical[i * n + j]);
+  const int n = int(spheres.size());
+  std::vector<Plane> radical(std::size_t(n) * n);
+  std::vector<char> cuts(std::size_t(n) * n, 0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j)
+      cuts[i * n + j] = radical_plane(spheres[i], spheres[j], radical[i * n + j]);
   }
-  for (std::size_t i = 0; i < n; ++i) {
+  for (int i = 0; i < n; ++i) {
     const Sphere& a = spheres[i];
-    z.push_back(a.centre.z() - a.radius);
-    z.push_back(a.centre.z() + a.radius);
-    for (std::size_t j = i + 1; j < n; ++j) {
+    events.push_back({a.centre + a.radius * Vec3::UnitZ(), i, -1, -1});
+    events.push_back({a.centre - a.radius * Vec3::UnitZ(), i, -1, -1});
+    for (int j = i + 1; j < n; ++j) {
       if (!cuts[i * n + j]) continue;
       const Plane& pij = radical[i * n + j];
       const double t = pij.offset - pij.normal.dot(a.centre);
       add_circle_extremes(a.centre + t * pij.normal, std::sqrt(a.radius * a.radius - t * t),
-                          pij.normal, z);
-      for (const Plane& w : walls) add_line_crossings(pij, w, a, z);
-      for (std::size_t k = j + 1; k < n; ++k) {
-        if (cuts[i * n + k] && cuts[j * n + k]) add_line_crossings(pij, radical[i * n + k], a, z);
+                          pij.normal, i, j, events);
+      for (const Plane& w : walls) add_line_crossings(pij, w, a, i, j, -1, events);
+      for (int k = j + 1; k < n; ++k) {
+        if (cuts[i * n + k] && cuts[j * n + k])
+          add_line_crossings(pij, radical[i * n + k], a, i, j, k, events);
       }
     }
     for (std::size_t p = 0; p < walls.size(); ++p) {
       const double e = walls[p].normal.dot(a.centre) - walls[p].offset;
       if (std::abs(e) < a.radius) {
         add_circle_extremes(a.centre - e * walls[p].normal, std::sqrt(a.radius * a.radius - e * e),
-                            walls[p].normal, z);
+                            walls[p].normal, i, -1, events);
       }
-      for (std::size_t q = p + 1; q < walls.size(); ++q) add_line_crossings(walls[p], walls[q], a, z);
+      for (std::size_t q = p + 1; q < walls.size(); ++q)
+        add_line_crossings(walls[p], walls[q], a, i, -1, -1, events);
     }
+  }
+  std::vector<double> z{z_min, z_max};
+  for (const Event& e : events) {
+    if (e.point.z() < z_min || e.point.z() > z_max) continue;
+    bool hidden = false;
+    for (int k = 0; k < n && !hidden; ++k) {
+      if (k == e.first || k == e.second || k == e.third) continue;
+      const double depth = spheres[k].radius - (e.point - spheres[k].centre).norm();
+      hidden = depth > 1e-12 * spheres[k].radius;
+    }
+    if (!hidden) z.push_back(e.point.z());
   }
   std::vector<double> kept;
   std::sort(z.begin(), z.end());
   const double merge = 1e-13 * std::max(1.0, z_max - z_min);
   for (const double value : z) {
-    if (value < z_min || value > z_max) continue;
     if (kept.empty() || value - kept.back() > merge) kept.push_back(value);
   }
   return kept;
@@ -308,14 +333,14 @@ std::vector<double> breakpoints(const SphereList& spheres, const Domain& domain,
 
 // Gauss–Kronrod 7/15 on [-1, 1]: Kronrod nodes (positive half, descending) and weights; the
 // Gauss weights belong to the odd-indexed nodes and the centre.
-constexpr std::array<double, 8> gk_x{0.991455371120812639, 0.949107912342758525, 0.864864423359769073,
-                                     0.741531185599394440, 0.586087235467691130, 0.405845151377397167,
-                                     0.207784955007898468, 0.0};
-constexpr std::array<double, 8> gk_w{0.022935322010529225, 0.063092092629978553, 0.104790010322250184,
-                                     0.140653259715525919, 0.169004726639267903, 0.190350578064785410,
-                                     0.204432940075298892, 0.209482141084727828};
-constexpr std::array<double, 4> g7_w{0.129484966168869693, 0.279705391489276668, 0.381830050505118945,
-                                     0.417959183673469388};
+constexpr std::array<double, 8> gk_x{
+    0.991455371120812639, 0.949107912342758525, 0.864864423359769073, 0.741531185599394440,
+    0.586087235467691130, 0.405845151377397167, 0.207784955007898468, 0.0};
+constexpr std::array<double, 8> gk_w{
+    0.022935322010529225, 0.063092092629978553, 0.104790010322250184, 0.140653259715525919,
+    0.169004726639267903, 0.190350578064785410, 0.204432940075298892, 0.209482141084727828};
+constexpr std::array<double, 4> g7_w{0.129484966168869693, 0.279705391489276668,
+                                     0.381830050505118945, 0.417959183673469388};
 
 struct Panel {
   Integrand kronrod{};
@@ -379,11 +404,13 @@ Integrand integrate(const SphereList& spheres, const Domain& domain, const Union
   std::vector<Panel> panels;
   double first_pass = 0.0;
   for (std::size_t i = 0; i + 1 < z.size(); ++i) {
-    panels.push_back(integrate_panel(section, z[i], z[i + 1], options.gauss_only && !options.adaptive));
+    panels.push_back(
+        integrate_panel(section, z[i], z[i + 1], options.gauss_only && !options.adaptive));
     first_pass += panels.back().kronrod[0];
   }
   const double tolerance_per_length =
-      options.adaptive ? options.relative_tolerance * std::abs(first_pass) / (z_max - z_min) : 1e300;
+      options.adaptive ? options.relative_tolerance * std::abs(first_pass) / (z_max - z_min)
+                       : 1e300;
   for (std::size_t i = 0; i + 1 < z.size(); ++i) {
     refine(section, z[i], z[i + 1], panels[i], tolerance_per_length, 0, total, error);
   }
@@ -428,7 +455,7 @@ UnionMoments symmetric_union_moments(const SphereList& generators, const UnionOp
   Domain chamber;
   chamber.planes.push_back({Vec3(0.0, 1.0, -1.0).normalized(), 0.0});  // y >= z
   chamber.planes.push_back({Vec3(1.0, -1.0, 0.0).normalized(), 0.0});  // x >= y
-  chamber.z_min = 0.0;                                                // z >= 0
+  chamber.z_min = 0.0;                                                 // z >= 0
   double error = 0.0;
   const Integrand t = integrate(generators, chamber, options, error);
   UnionMoments u;
@@ -453,8 +480,8 @@ double lens_volume(double r1, double r2, double d) {
     return 4.0 / 3.0 * std::numbers::pi * r * r * r;
   }
   const double gap = r1 + r2 - d;
-  return std::numbers::pi * gap * gap * (d * d + 2.0 * d * (r1 + r2) - 3.0 * (r1 - r2) * (r1 - r2)) /
-         (12.0 * d);
+  return std::numbers::pi * gap * gap *
+         (d * d + 2.0 * d * (r1 + r2) - 3.0 * (r1 - r2) * (r1 - r2)) / (12.0 * d);
 }
 
 }  // namespace superdem

@@ -21,10 +21,10 @@ struct UnionMoments {
 
 struct UnionOptions {
   double relative_tolerance = 1e-11;  ///< target for volume_error / volume
-  bool adaptive = true;     ///< false: one 15-point Kronrod panel between breakpoints
+  bool adaptive = true;               ///< false: one 15-point Kronrod panel between breakpoints
   bool gauss_only = false;  ///< with !adaptive: 7-point Gauss panels, no error estimate (an
                             ///< optimiser's objective; about 1e-8 relative)
-  bool moments = true;   ///< also integrate centroid and inertia
+  bool moments = true;      ///< also integrate centroid and inertia
 };
 
 /// Any sphere list.
