@@ -55,15 +55,17 @@ inline TangentialResult tangential_force(const ContactParameters& p, const Vec3&
                                          bool update = true) {
   Vec3 spring = spring_old;
   if (update) spring += tangential_velocity * dt;
-  const double spring_magnitude = spring.norm();
+  // Only whether |xi| is zero matters below; squared norms avoid square roots on the common,
+  // sticking path (the kernel is latency-bound on them).
+  const bool spring_nonzero = spring.squaredNorm() != 0.0;
   if (update) spring -= spring.dot(normal) * normal;
   const Vec3 damping = m_eff * p.gamma_t * tangential_velocity;
   Vec3 force = -(p.kt * spring + damping);
-  const double force_magnitude = force.norm();
+  const double force_squared = force.squaredNorm();
   const double cap = p.mu * std::abs(normal_force);
-  if (force_magnitude > cap) {
-    if (spring_magnitude != 0.0) {
-      const double ratio = cap / force_magnitude;
+  if (force_squared > cap * cap) {
+    if (spring_nonzero) {
+      const double ratio = cap / std::sqrt(force_squared);
       spring = ratio * (spring + damping / p.kt) - damping / p.kt;
       force *= ratio;
     } else {
