@@ -110,6 +110,9 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
       totals.elastic_energy += 0.5 * params.kn * g.overlap * g.overlap + 0.5 * params.kt * spring.squaredNorm();
       totals.virial += branch[p] * f.transpose();
     }
+    if (options.records)
+      options.records->push_back({bp.i, bp.j, frames.sphere_in_shape[list.sphere_a[c]], frames.sphere_in_shape[list.sphere_b[c]],
+                                  g.normal, g.overlap, normal_force, f, branch[p], g.lever_i});
     last_pair = p;
   }
 
@@ -140,6 +143,9 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         bodies.force[body] += f;
         bodies.torque[body] += g.lever_i.cross(f);
         totals.wall_force[w] -= f;
+        if (options.records)
+          options.records->push_back({static_cast<int>(body), -1 - static_cast<int>(w), frames.sphere_in_shape[k], -1,
+                                      g.normal, overlap, normal_force, f, Vec3::Zero(), g.lever_i});
         if (observe) {
           ++totals.wall_contacts;
           totals.elastic_energy += 0.5 * params.kn * overlap * overlap + 0.5 * params.kt * entry.spring.squaredNorm();

@@ -32,14 +32,14 @@ Simulation::Simulation(SystemState state, SimulationSettings settings)
     // A fresh start: springs start empty and are not advanced by the set-up evaluation.
     compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, settings_.dt, state_.step,
                    {.update_springs = false, .observe = false}, scratch_);
-    add_gravity();
+    add_body_forces();
     state_.forces_current = true;
   }
   state_.contact_history.clear();
   state_.wall_history.clear();
 }
 
-void Simulation::step() {
+void Simulation::step(bool measure) {
   Bodies& bodies = state_.bodies;
   const double dt = settings_.dt;
   kick(bodies, state_.shapes, 0.5 * dt);                     // 1
@@ -49,17 +49,40 @@ void Simulation::step() {
   const std::int64_t evaluation = state_.step + 1;
   frames_.update(state_);                                    // 5
   if (list_.needs_rebuild(state_)) list_.build(state_, frames_, state_.step);  // 4
-  compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, dt, evaluation, {}, scratch_);  // 6
-  add_gravity();
+  ContactTotals totals = compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, dt, evaluation,
+                                        {.update_springs = true, .observe = measure}, scratch_);  // 6
+  if (measure) last_totals_ = std::move(totals);
+  add_body_forces();
   kick(bodies, state_.shapes, 0.5 * dt);                     // 7
   state_.step = evaluation;
   state_.time += dt;
 }
 
-void Simulation::add_gravity() {
-  if (settings_.gravity == Vec3::Zero()) return;
+void Simulation::add_body_forces() {
   Bodies& bodies = state_.bodies;
-  for (std::size_t b = 0; b < bodies.size(); ++b) bodies.force[b] += state_.shapes[bodies.shape[b]].mass() * settings_.gravity;
+  if (settings_.gravity != Vec3::Zero())
+    for (std::size_t b = 0; b < bodies.size(); ++b) bodies.force[b] += state_.shapes[bodies.shape[b]].mass() * settings_.gravity;
+  if (settings_.drag_time > 0.0) {
+    // The half-step velocities of this evaluation; I omega = L for the torque.
+    const double rate = 1.0 / settings_.drag_time;
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      bodies.force[b] -= (rate * state_.shapes[bodies.shape[b]].mass()) * bodies.velocity[b];
+      bodies.torque[b] -= rate * bodies.angular_momentum[b];
+    }
+  }
+}
+
+void Simulation::scale_box(const Vec3& factor) {
+  Box& box = state_.box;
+  const Vec3 centre = box.lo + 0.5 * box.length;
+  for (Vec3& x : state_.bodies.position) x = centre + (x - centre).cwiseProduct(factor);
+  box.length = box.length.cwiseProduct(factor);
+  box.lo = centre - 0.5 * box.length;
+  for (Wall& w : state_.walls) w.point = centre + (w.point - centre).cwiseProduct(factor);
+  const double reach = list_.required_reach(state_);
+  for (int a = 0; a < 3; ++a)
+    if (box.periodic[a] && box.length(a) <= 2.0 * reach)
+      throw Error("box", fmt::format("compressed to {} along {}: below twice the contact reach {}", box.length(a), "xyz"[a], reach));
 }
 
 Observation Simulation::observe() const {
@@ -92,6 +115,16 @@ Observation Simulation::observe() const {
   o.stress = (kinetic + totals.virial) / state_.box.volume();
   o.pressure = o.stress.trace() / 3.0;
   return o;
+}
+
+std::vector<ContactRecord> Simulation::contacts() const {
+  SystemState copy = state_;
+  ContactList list = list_;
+  WallContacts walls = wall_contacts_;
+  std::vector<ContactRecord> records;
+  compute_forces(copy, frames_, list, walls, settings_.contact, settings_.dt, state_.step + 1,
+                 {.update_springs = false, .observe = false, .records = &records}, scratch_);
+  return records;
 }
 
 SystemState Simulation::snapshot() const {

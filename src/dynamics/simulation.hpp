@@ -20,6 +20,9 @@ struct SimulationSettings {
   double skin = 0.02;    ///< Verlet skin, in a (see README: the dense list scales with it)
   RotationScheme rotation = RotationScheme::no_squish;
   Vec3 gravity = Vec3::Zero();  ///< uniform acceleration on every body, reduced units
+  /// Viscous drag toward rest (a zero-temperature Langevin bath without noise): F = -m v / t,
+  /// T = -I omega / t. 0 turns it off. Protocols use it during compression only.
+  double drag_time = 0.0;
 };
 
 /// What a log line reports.
@@ -39,8 +42,9 @@ class Simulation {
  public:
   Simulation(SystemState state, SimulationSettings settings);
 
-  /// One velocity-Verlet step.
-  void step();
+  /// One velocity-Verlet step. With `measure`, the step's own force evaluation also fills
+  /// last_totals() (contact counts, virial, elastic energy) at no extra pass.
+  void step(bool measure = false);
   /// Runs n steps.
   void run(std::int64_t n) {
     for (std::int64_t k = 0; k < n; ++k) step();
@@ -48,10 +52,18 @@ class Simulation {
 
   /// Measures the current state (re-evaluates the contact totals without changing anything).
   Observation observe() const;
+  /// Every touching contact of the current state, with its forces (changes nothing).
+  std::vector<ContactRecord> contacts() const;
 
   const SystemState& state() const { return state_; }
   SystemState& mutable_state() { return state_; }
   const SimulationSettings& settings() const { return settings_; }
+  SimulationSettings& mutable_settings() { return settings_; }
+  const ContactTotals& last_totals() const { return last_totals_; }
+
+  /// Deforms the box affinely by `factor` per axis about its centre, moving the body centres
+  /// with it (LAMMPS fix deform remap x); velocities are left as they are.
+  void scale_box(const Vec3& factor);
   /// The state with the contact history in its canonical, id-keyed form (for checkpoints).
   SystemState snapshot() const;
   std::int64_t list_builds() const { return list_.builds(); }
@@ -60,8 +72,9 @@ class Simulation {
   const SphereFrames& frames() const { return frames_; }
 
  private:
-  void add_gravity();
+  void add_body_forces();
   SystemState state_;
+  ContactTotals last_totals_;
   SimulationSettings settings_;
   SphereFrames frames_;
   ContactList list_;
