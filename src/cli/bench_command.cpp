@@ -48,6 +48,8 @@ const std::vector<Scene> scenes = {
 
 struct Timing {
   double steps_per_second = 0;
+  std::size_t candidates = 0;   ///< sphere pairs in the list at the end
+  std::int64_t builds = 0;      ///< list builds during the run
   std::int64_t contacts_start = 0, contacts_end = 0;
   double ke_start = 0, ke_end = 0;
 };
@@ -95,6 +97,8 @@ Timing run_superdem(const Scene& sc, const std::string& anchors, std::int64_t st
   t.contacts_end = o.sphere_contacts;
   t.ke_end = o.kinetic.total();
   t.steps_per_second = steps / seconds;
+  t.candidates = sim.candidate_pairs();
+  t.builds = sim.list_builds() - 1;
   return t;
 }
 
@@ -184,8 +188,8 @@ int bench_command(int argc, char** argv) {
   if (lammps) std::filesystem::create_directories(work);
   fmt::print("# superdem {} bench: mu 0.5, dt 1e-4, skin {} (LAMMPS {}), medians of {}{}\n", SUPERDEM_VERSION, skin,
              lammps_skin, repeats, lammps ? "" : " (LAMMPS not run)");
-  fmt::print("{:<15} {:>7} {:>7} {:>11} {:>13} {:>12} {:>11} {:>9} {:>9} {:>11} {:>11}\n", "scene", "bodies", "steps",
-             "steps/s", "sphere-st/s", "body-st/s", "LAMMPS st/s", "ratio", "L 2rk", "contacts", "KE end/start");
+  fmt::print("{:<15} {:>7} {:>7} {:>11} {:>13} {:>12} {:>11} {:>9} {:>9} {:>11} {:>11} {:>10} {:>6}\n", "scene", "bodies", "steps",
+             "steps/s", "sphere-st/s", "body-st/s", "LAMMPS st/s", "ratio", "L 2rk", "contacts", "KE end/start", "candidates", "builds");
   nlohmann::json table = nlohmann::json::array();
   for (const Scene& sc : scenes) {
     if (!only.empty() && std::find(only.begin(), only.end(), sc.name) == only.end()) continue;
@@ -210,16 +214,17 @@ int bench_command(int argc, char** argv) {
       theirs = median(l1);
       theirs2 = median(l2);
     }
-    fmt::print("{:<15} {:>7} {:>7} {:>11.4g} {:>13.4g} {:>12.4g} {:>11.4g} {:>9} {:>9.4g} {:>5}/{:<5} {:>11.5f}\n",
+    fmt::print("{:<15} {:>7} {:>7} {:>11.4g} {:>13.4g} {:>12.4g} {:>11.4g} {:>9} {:>9.4g} {:>5}/{:<5} {:>11.5f} {:>10} {:>6}\n",
                sc.name, bodies, steps, ours, ours * spheres, ours * bodies, theirs,
                theirs > 0 ? fmt::format("{:.2f}", ours / theirs) : "-", theirs2, last.contacts_start,
-               last.contacts_end, last.ke_end / std::max(last.ke_start, 1e-300));
+               last.contacts_end, last.ke_end / std::max(last.ke_start, 1e-300), last.candidates, last.builds);
     std::fflush(stdout);
     table.push_back({{"scene", sc.name}, {"bodies", bodies}, {"spheres", spheres}, {"steps", steps},
                      {"steps_per_second", ours}, {"sphere_steps_per_second", ours * spheres},
                      {"lammps_steps_per_second_1rank", theirs}, {"lammps_steps_per_second_2ranks", theirs2},
                      {"ratio_1rank", theirs > 0 ? ours / theirs : 0.0}, {"contacts_start", last.contacts_start},
-                     {"contacts_end", last.contacts_end}, {"ke_start", last.ke_start}, {"ke_end", last.ke_end}});
+                     {"contacts_end", last.contacts_end}, {"ke_start", last.ke_start}, {"ke_end", last.ke_end},
+                     {"candidate_pairs", last.candidates}, {"list_builds", last.builds}});
   }
   if (!json_out.empty()) std::ofstream(json_out) << table.dump(2) << "\n";
   if (lammps) std::filesystem::remove_all(work);

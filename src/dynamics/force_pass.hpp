@@ -44,21 +44,17 @@ struct ContactTotals {
   std::vector<Vec3> wall_force;      ///< total force the grains exert on each wall
 };
 
-/// Zeroes the bodies' forces and torques and accumulates all contact forces. `evaluation` tags
-/// this force evaluation (the step whose positions are used); a spring continues only when its
-/// pair also touched at evaluation - 1. `update_springs` is false only for the set-up
-/// evaluation of a fresh start (as LAMMPS' setup), where springs must not advance.
 /// One touching sphere pair (or sphere-wall contact), for measurements.
 struct ContactRecord {
   int body_i = 0;          ///< body slot
   int body_j = 0;          ///< body slot, or -1 - w for wall w
   int sphere_i = 0, sphere_j = 0;  ///< sphere indices in their shapes (sphere_j = -1 for a wall)
-  Vec3 normal;             ///< unit, from j to i
+  Vec3 normal = Vec3::Zero();             ///< unit, from j to i
   double overlap = 0.0;    ///< in a
   double normal_force = 0.0;  ///< signed normal component on i (kn delta - damping)
-  Vec3 force;              ///< total force on i
-  Vec3 branch;             ///< X_i - X_j (minimum image); zero for a wall
-  Vec3 lever_i;            ///< from X_i to where the force acts
+  Vec3 force = Vec3::Zero();              ///< total force on i
+  Vec3 branch = Vec3::Zero();             ///< X_i - X_j (minimum image); zero for a wall
+  Vec3 lever_i = Vec3::Zero();            ///< from X_i to where the force acts
 };
 
 struct ForcePassOptions {
@@ -66,6 +62,11 @@ struct ForcePassOptions {
   bool observe = false;
   std::vector<ContactRecord>* records = nullptr;  ///< filled with every touching contact when set
 };
+
+/// Zeroes the bodies' forces and torques and accumulates all contact forces. `evaluation` tags
+/// this force evaluation (the step whose positions are used); a spring continues only when its
+/// pair also touched at evaluation - 1. `update_springs` is false only for the set-up
+/// evaluation of a fresh start (as LAMMPS' setup), where springs must not advance.
 ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, ContactList& list,
                              WallContacts& wall_contacts, const ContactParameters& params, double dt,
                              std::int64_t evaluation, ForcePassOptions options, ForceScratch& scratch);

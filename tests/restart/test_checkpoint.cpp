@@ -128,7 +128,9 @@ TEST(Checkpoint, EveryFieldRoundTripsExactly) {
       EXPECT_EQ(c.state.contact_history[k].spring, s.contact_history[k].spring);
     }
     ASSERT_EQ(c.state.wall_history.size(), s.wall_history.size());
-    if (contacts) EXPECT_EQ(c.state.wall_history[0].spring, s.wall_history[0].spring);
+    if (contacts) {
+      EXPECT_EQ(c.state.wall_history[0].spring, s.wall_history[0].spring);
+    }
     EXPECT_EQ(c.state.box.lo, s.box.lo);
     EXPECT_EQ(c.state.box.length, s.box.length);
     EXPECT_EQ(c.state.box.tilt_xy, s.box.tilt_xy);
