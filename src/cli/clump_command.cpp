@@ -11,6 +11,7 @@
 #include "cli/commands.hpp"
 #include "geometry/clump_builder.hpp"
 #include "geometry/clump_io.hpp"
+#include "io/shape_file.hpp"
 #include "geometry/clump_report.hpp"
 #include "io/error.hpp"
 
@@ -46,7 +47,7 @@ std::string format_of(const std::string& format, const std::string& output) {
   return "txt";
 }
 
-double metadata_number(const ClumpText& clump, const std::string& key, const std::string& where) {
+double metadata_number(const ClumpFile& clump, const std::string& key, const std::string& where) {
   const auto it = clump.metadata.find(key);
   if (it == clump.metadata.end())
     throw Error(where, "no `# " + key + " = ...` line; give it on the command line");
@@ -94,7 +95,7 @@ int clump_command(int argc, char** argv) {
   }
 
   if (!check.empty()) {
-    const ClumpText clump = read_clump_text(check);
+    const ClumpFile clump = read_clump_file(check);
     if (app.count("--s") == 0) s = metadata_number(clump, "s", check);
     if (app.count("--size") == 0 && clump.metadata.count("a"))
       a = metadata_number(clump, "a", check);

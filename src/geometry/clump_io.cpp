@@ -129,51 +129,6 @@ std::string clump_lammps(const SphereList& spheres, const ClumpReport& r,
   return out;
 }
 
-ClumpText parse_clump_text(const std::string& text, const std::string& where) {
-  ClumpText clump;
-  std::istringstream in(text);
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos) continue;
-    if (line[first] == '#') {
-      const auto eq = line.find('=');
-      if (eq == std::string::npos) continue;
-      auto trim = [](std::string x) {
-        const auto b = x.find_first_not_of(" \t\r");
-        if (b == std::string::npos) return std::string();
-        return x.substr(b, x.find_last_not_of(" \t\r") - b + 1);
-      };
-      const std::string key = trim(line.substr(first + 1, eq - first - 1));
-      std::string value = trim(line.substr(eq + 1));
-      const auto note = value.find("   (");
-      if (note != std::string::npos) value = trim(value.substr(0, note));
-      if (!key.empty() && key.find(' ') == std::string::npos) clump.metadata[key] = value;
-      continue;
-    }
-    std::istringstream fields(line);
-    double x, y, z, r;
-    std::string extra;
-    if (!(fields >> x >> y >> z >> r) || (fields >> extra)) {
-      throw Error(where + ":" + std::to_string(number), "expected four numbers `x y z r`");
-    }
-    if (!(r > 0.0))
-      throw Error(where + ":" + std::to_string(number), "the radius must be positive");
-    clump.spheres.push_back({Vec3(x, y, z), r});
-  }
-  if (clump.spheres.empty()) throw Error(where, "no spheres in the clump file");
-  return clump;
-}
-
-ClumpText read_clump_text(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw Error(file, "cannot open the clump file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_clump_text(text.str(), file);
-}
 
 void write_file(const std::string& file, const std::string& contents) {
   std::ofstream out(file, std::ios::binary);

@@ -14,11 +14,6 @@
 
 namespace superdem {
 
-struct ClumpText {
-  SphereList spheres;
-  std::map<std::string, std::string> metadata;  ///< from `# key = value` lines
-};
-
 /// `command` (how the clump was made) is written as a `# command = ...` line when not empty.
 std::string clump_text(const SphereList& spheres, const ClumpReport& report,
                        const std::string& command);
@@ -27,9 +22,7 @@ std::string clump_json(const SphereList& spheres, const ClumpReport& report,
 std::string clump_lammps(const SphereList& spheres, const ClumpReport& report,
                          const std::string& command);
 
-/// Reads the text format; throws Error(file[:line], ...) on anything else.
-ClumpText read_clump_text(const std::string& file);
-ClumpText parse_clump_text(const std::string& text, const std::string& where);
+/// The text format is read by read_clump_file (io/shape_file.hpp), the one reader of it.
 
 /// Writes `contents` to `file`, throwing Error(file, ...) on failure.
 void write_file(const std::string& file, const std::string& contents);

@@ -36,6 +36,18 @@ ClumpFile read_clump_file(const std::string& file) {
     if (first == std::string::npos) continue;
     std::smatch m;
     if (line[first] == '#') {
+      const auto eq = line.find('=');
+      if (eq != std::string::npos) {
+        auto trim = [](const std::string& x) {
+          const auto b = x.find_first_not_of(" \t\r");
+          return b == std::string::npos ? std::string() : x.substr(b, x.find_last_not_of(" \t\r") - b + 1);
+        };
+        const std::string key = trim(line.substr(first + 1, eq - first - 1));
+        std::string value = trim(line.substr(eq + 1));
+        const auto note = value.find("   (");
+        if (note != std::string::npos) value = trim(value.substr(0, note));
+        if (!key.empty() && key.find(' ') == std::string::npos) clump.metadata[key] = value;
+      }
       if (std::regex_search(line, m, mass_line) || std::regex_search(line, m, lammps_mass)) {
         clump.mass = std::stod(m[1]);
       } else if (std::regex_search(line, m, lammps_inertia)) {

@@ -10,6 +10,7 @@
 
 #include "cli/commands.hpp"
 #include "geometry/clump_io.hpp"
+#include "io/shape_file.hpp"
 
 namespace superdem {
 namespace {
@@ -26,7 +27,7 @@ TEST(ClumpRebuild, EveryCommittedClumpIsReproducedBitForBit) {
   int rebuilt = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".txt") continue;
-    const ClumpText committed = read_clump_text(entry.path().string());
+    const ClumpFile committed = read_clump_file(entry.path().string());
     std::istringstream command(committed.metadata.at("command"));
     std::vector<std::string> args;
     for (std::string word; command >> word;) args.push_back(word);

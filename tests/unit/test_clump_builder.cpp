@@ -13,6 +13,7 @@
 #include "cli/commands.hpp"
 #include "geometry/clump_builder.hpp"
 #include "geometry/clump_io.hpp"
+#include "io/shape_file.hpp"
 #include "geometry/clump_report.hpp"
 #include "geometry/cube_symmetry.hpp"
 #include "geometry/superball.hpp"
@@ -40,7 +41,7 @@ std::vector<std::filesystem::path> committed_clumps() {
   return files;
 }
 
-double number(const ClumpText& c, const std::string& key) {
+double number(const ClumpFile& c, const std::string& key) {
   return std::stod(c.metadata.at(key));
 }
 
@@ -48,7 +49,7 @@ TEST(CommittedClumps, EverySphereIsInsideItsSuperball) {
   const auto files = committed_clumps();
   ASSERT_GE(files.size(), 11u);
   for (const auto& file : files) {
-    const ClumpText c = read_clump_text(file.string());
+    const ClumpFile c = read_clump_file(file.string());
     const double s = number(c, "s"), a = number(c, "a");
     EXPECT_EQ(int(number(c, "n_spheres")), int(c.spheres.size())) << file;
     // Independent of the support-function code: sample every sphere's surface (Fibonacci
@@ -70,7 +71,7 @@ TEST(CommittedClumps, EverySphereIsInsideItsSuperball) {
 TEST(CommittedClumps, SymmetricOnesHaveDiagonalIsotropicInertia) {
   for (const auto& file : committed_clumps()) {
     if (file.stem() == "s2star") continue;
-    const ClumpText c = read_clump_text(file.string());
+    const ClumpFile c = read_clump_file(file.string());
     EXPECT_TRUE(is_cube_symmetric(c.spheres)) << file;
     // The sphere set's own second moments (each sphere a point mass plus its 2/5 m r² term):
     // diagonal and isotropic iff the set has the cube symmetry.
@@ -90,7 +91,7 @@ TEST(CommittedClumps, SymmetricOnesHaveDiagonalIsotropicInertia) {
 
 TEST(CommittedClumps, UnionInertiaIsDiagonalAndIsotropic) {
   // The union integrated over all of space (not the chamber shortcut) for one cheap clump.
-  const ClumpText c = read_clump_text((clump_dir / "s3_f0.95.txt").string());
+  const ClumpFile c = read_clump_file((clump_dir / "s3_f0.95.txt").string());
   const UnionMoments u = union_moments(c.spheres);
   EXPECT_LT(u.centroid.norm(), 1e-10);
   const double scale = u.inertia.trace() / 3.0;
@@ -112,7 +113,7 @@ TEST(CommittedClumps, MeetTheBar) {
                              {"s4.5_f0.9674", 4.5, 0.9674, 61}, {"s4.5_f0.95", 4.5, 0.95, 41},
                              {"s6_f0.9633", 6.0, 0.9633, 89},   {"s6_f0.95", 6.0, 0.95, 61}};
   for (const Bar& b : bar) {
-    const ClumpText c = read_clump_text((clump_dir / (std::string(b.file) + ".txt")).string());
+    const ClumpFile c = read_clump_file((clump_dir / (std::string(b.file) + ".txt")).string());
     EXPECT_EQ(number(c, "s"), b.s) << b.file;
     EXPECT_LE(int(c.spheres.size()), b.at_most) << b.file;
     EXPECT_TRUE(is_cube_symmetric(c.spheres)) << b.file;
@@ -129,23 +130,25 @@ TEST(CommittedClumps, MeetTheBar) {
 }
 
 TEST(CommittedClumps, FidelityVariants) {
-  const ClumpText two = read_clump_text((clump_dir / "s2star.txt").string());
+  const ClumpFile two = read_clump_file((clump_dir / "s2star.txt").string());
   EXPECT_EQ(two.spheres.size(), 73u);
   EXPECT_FALSE(is_cube_symmetric(two.spheres));
-  const ClumpText three = read_clump_text((clump_dir / "s3star.txt").string());
+  const ClumpFile three = read_clump_file((clump_dir / "s3star.txt").string());
   EXPECT_LE(three.spheres.size(), 125u);
   EXPECT_GT(three.spheres.size(), 100u);
   EXPECT_GT(number(three, "fill"),
-            number(read_clump_text((clump_dir / "s3_f0.976.txt").string()), "fill"));
-  const ClumpText one = read_clump_text((clump_dir / "s2.txt").string());
+            number(read_clump_file((clump_dir / "s3_f0.976.txt").string()), "fill"));
+  const ClumpFile one = read_clump_file((clump_dir / "s2.txt").string());
   ASSERT_EQ(one.spheres.size(), 1u);
   EXPECT_EQ(number(one, "fill"), 1.0);
 }
 
 TEST(ClumpIo, TextRoundTripsExactly) {
-  const ClumpText c = read_clump_text((clump_dir / "s2star.txt").string());
+  const ClumpFile c = read_clump_file((clump_dir / "s2star.txt").string());
   const ClumpReport report = analyse_clump(c.spheres, 2.0, 1.0, 20);
-  const ClumpText again = parse_clump_text(clump_text(c.spheres, report, "test"), "memory");
+  const std::filesystem::path scratch = std::filesystem::temp_directory_path() / "superdem-clump-roundtrip.txt";
+  write_file(scratch.string(), clump_text(c.spheres, report, "test"));
+  const ClumpFile again = read_clump_file(scratch.string());
   ASSERT_EQ(again.spheres.size(), c.spheres.size());
   for (std::size_t i = 0; i < c.spheres.size(); ++i) {
     EXPECT_EQ(again.spheres[i].centre, c.spheres[i].centre);
@@ -153,7 +156,9 @@ TEST(ClumpIo, TextRoundTripsExactly) {
   }
   EXPECT_EQ(again.metadata.at("command"), "test");
   EXPECT_EQ(std::stod(again.metadata.at("mass")), superball_volume(2.0));
-  EXPECT_THROW(parse_clump_text("# nothing\n1 2 3\n", "bad"), Error);
+  write_file(scratch.string(), "# nothing\n1 2 3\n");
+  EXPECT_THROW(read_clump_file(scratch.string()), Error);
+  std::filesystem::remove(scratch);
 }
 
 TEST(ClumpBuilder, SphereIsOneSphereWithFillExactlyOne) {
