@@ -4,6 +4,7 @@
 
 #include "dynamics/simulation.hpp"
 #include "geometry/shape.hpp"
+#include "geometry/superball.hpp"
 #include "io/shape_file.hpp"
 #include "state/system_state.hpp"
 
@@ -14,6 +15,15 @@ inline Shape anchor_clump(const std::string& stem) {
   const std::string file = std::string(SUPERDEM_SOURCE_DIR) + "/../shared/anchors/lammps/clumps/" + stem + ".txt";
   ClumpFile c = read_clump_file(file);
   return make_shape(stem, c.spheres, *c.mass, Vec3::Zero(), Mat3(c.inertia->asDiagonal()), file);
+}
+
+/// One of the builder's committed clumps (clumps/<stem>.txt) with the ideal superball's mass and
+/// inertia, as the engine's `ideal` mass mode gives them.
+inline Shape builder_clump(const std::string& stem, double s) {
+  const std::string file = std::string(SUPERDEM_SOURCE_DIR) + "/clumps/" + stem + ".txt";
+  const ClumpFile c = read_clump_file(file);
+  const double moment = superball_principal_moment(s);
+  return make_shape(stem, c.spheres, superball_volume(s), Vec3::Zero(), Mat3(Vec3::Constant(moment).asDiagonal()), file);
 }
 
 /// An open (non-periodic) box large enough for a few bodies near the origin.

@@ -42,13 +42,6 @@ ContactRecord flipped(ContactRecord r) {
   return r;
 }
 
-Shape s6_clump() {
-  const std::string file = std::string(SUPERDEM_SOURCE_DIR) + "/clumps/s6_f0.95.txt";
-  const ClumpFile c = read_clump_file(file);
-  const double moment = superball_principal_moment(6.0);
-  return make_shape("s6", c.spheres, superball_volume(6.0), Vec3::Zero(),
-                    Mat3(Vec3::Constant(moment).asDiagonal()), file);
-}
 
 BodyContacts with_normal_forces(const std::vector<double>& forces) {
   BodyContacts bc;
@@ -138,7 +131,7 @@ TEST(MeasureContacts, ForcelessRecordsFallBackToOverlapWeights) {
 }
 
 TEST(MeasureContacts, TwoClumpsFaceToFaceAreOneContactCarryingTheBodyForce) {
-  const Shape s6 = s6_clump();
+  const Shape s6 = scenes::builder_clump("s6_f0.95", 6.0);
   SystemState s = scenes::open_state({s6});
   const double gap = 2.0 * s6.half_extent.x() - 2e-3;  // the outermost face spheres overlap by 2e-3
   s.bodies.add(0, 0, Vec3::Zero(), Quat::Identity(), Vec3::Zero(), Vec3::Zero());

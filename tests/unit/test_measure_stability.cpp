@@ -9,18 +9,12 @@
 #include "io/shape_file.hpp"
 #include "measure/body_contacts.hpp"
 #include "measure/stability.hpp"
+#include "../support.hpp"
 
 using namespace superdem;
 
 namespace {
 
-Shape s6_clump() {
-  const std::string file = std::string(SUPERDEM_SOURCE_DIR) + "/clumps/s6_f0.95.txt";
-  const ClumpFile c = read_clump_file(file);
-  const double moment = superball_principal_moment(6.0);
-  return make_shape("s6", c.spheres, superball_volume(6.0), Vec3::Zero(),
-                    Mat3(Vec3::Constant(moment).asDiagonal()), file);
-}
 
 /// An explicit asymmetric shape (principal moments 1, 2, 2.5), to exercise the rotational term.
 Shape asymmetric_shape() {
@@ -32,7 +26,7 @@ Shape asymmetric_shape() {
 
 TEST(MeasureStability, KineticEnergyPerBodyAddsUpToTheIntegratorsTotal) {
   SystemState s;
-  s.shapes = {s6_clump(), make_sphere_shape("ball", 1.0), asymmetric_shape()};
+  s.shapes = {scenes::builder_clump("s6_f0.95", 6.0), make_sphere_shape("ball", 1.0), asymmetric_shape()};
   s.box.length = Vec3::Constant(50.0);
   std::mt19937_64 rng(5);
   std::normal_distribution<double> gauss;

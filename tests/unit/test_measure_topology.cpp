@@ -18,13 +18,6 @@ namespace {
 constexpr double degree = std::numbers::pi / 180.0;
 using C = ContactTopologyClass;
 
-Shape s6_clump() {
-  const std::string file = std::string(SUPERDEM_SOURCE_DIR) + "/clumps/s6_f0.95.txt";
-  const ClumpFile c = read_clump_file(file);
-  const double moment = superball_principal_moment(6.0);
-  return make_shape("s6", c.spheres, superball_volume(6.0), Vec3::Zero(),
-                    Mat3(Vec3::Constant(moment).asDiagonal()), file);
-}
 
 Quat about(double angle_deg, const Vec3& axis) {
   return Quat(Eigen::AngleAxisd(angle_deg * degree, axis.normalized()));
@@ -97,7 +90,7 @@ TEST(MeasureTopology, AnglesToTheCubeDirections) {
 }
 
 TEST(MeasureTopology, AlignedClumpsTouchFaceToFaceAtAnyOffset) {
-  const Shape s6 = s6_clump();
+  const Shape s6 = scenes::builder_clump("s6_f0.95", 6.0);
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> lateral(-0.9, 0.9);
   for (int k = 0; k < 6; ++k) {
@@ -112,7 +105,7 @@ TEST(MeasureTopology, AlignedClumpsTouchFaceToFaceAtAnyOffset) {
 }
 
 TEST(MeasureTopology, EdgeAndCornerOnAFace) {
-  const Shape s6 = s6_clump();
+  const Shape s6 = scenes::builder_clump("s6_f0.95", 6.0);
   // B turned 45° about z shows A its edge; turned so a body diagonal points at A, its corner.
   const Quat edge = about(45, Vec3::UnitZ());
   const Quat corner = corner_towards_minus_x();
@@ -134,7 +127,7 @@ TEST(MeasureTopology, EdgeAndCornerOnAFace) {
 }
 
 TEST(MeasureTopology, TiltedFacesAreFaceFaceUntilTheCone) {
-  const Shape s6 = s6_clump();
+  const Shape s6 = scenes::builder_clump("s6_f0.95", 6.0);
   for (double tilt : {3.0, 8.0, 12.0}) {
     const ContactTopology t =
         topology_of(touching_pair(s6, Quat::Identity(), about(tilt, Vec3::UnitZ()), 0.0, 0.0));
@@ -149,7 +142,7 @@ TEST(MeasureTopology, TiltedFacesAreFaceFaceUntilTheCone) {
 }
 
 TEST(MeasureTopology, ClassesDoNotDependOnTheLabFrame) {
-  const Shape s6 = s6_clump();
+  const Shape s6 = scenes::builder_clump("s6_f0.95", 6.0);
   const Quat lab = Quat(0.3, -0.5, 0.7, 0.2).normalized();
   const Quat edge = about(45, Vec3::UnitZ());
   const Quat corner = corner_towards_minus_x();
