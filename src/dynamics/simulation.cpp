@@ -11,14 +11,7 @@ Simulation::Simulation(SystemState state, SimulationSettings settings)
     : state_(std::move(state)), settings_(settings), list_(settings.skin) {
   if (!(settings_.dt > 0.0)) throw Error("dt", "the time step must be positive");
   if (!(settings_.skin > 0.0)) throw Error("skin", "the skin must be positive");
-  // Minimum image must be the nearest image for every pair within reach (DESIGN.md invariant).
-  const double reach = list_.required_reach(state_);
-  for (int a = 0; a < 3; ++a) {
-    if (state_.box.periodic[a] && state_.box.length(a) <= 2.0 * reach)
-      throw Error("box", fmt::format("periodic length {} along {} must exceed twice the contact reach {} "
-                                     "(two bounding radii + skin)",
-                                     state_.box.length(a), "xyz"[a], reach));
-  }
+  check_box_reach();
   wrap_into_box(state_.box, state_.bodies);
   frames_.layout(state_);
   frames_.update(state_);
@@ -79,10 +72,28 @@ void Simulation::scale_box(const Vec3& factor) {
   box.length = box.length.cwiseProduct(factor);
   box.lo = centre - 0.5 * box.length;
   for (Wall& w : state_.walls) w.point = centre + (w.point - centre).cwiseProduct(factor);
+  check_box_reach();
+}
+
+void Simulation::check_box_reach() const {
+  // Minimum image must be the nearest image for every pair within reach (DESIGN.md invariant).
   const double reach = list_.required_reach(state_);
-  for (int a = 0; a < 3; ++a)
-    if (box.periodic[a] && box.length(a) <= 2.0 * reach)
-      throw Error("box", fmt::format("compressed to {} along {}: below twice the contact reach {}", box.length(a), "xyz"[a], reach));
+  for (int a = 0; a < 3; ++a) {
+    if (state_.box.periodic[a] && state_.box.length(a) <= 2.0 * reach)
+      throw Error("box", fmt::format("periodic length {} along {} must exceed twice the contact reach {} "
+                                     "(two bounding radii + skin)",
+                                     state_.box.length(a), "xyz"[a], reach));
+  }
+}
+
+ContactTotals Simulation::evaluate_unchanged(std::vector<ContactRecord>* records) const {
+  // The force pass on copies, tagged as the next evaluation so that live springs count, with
+  // springs not advanced: measuring changes nothing.
+  SystemState copy = state_;
+  ContactList list = list_;
+  WallContacts walls = wall_contacts_;
+  return compute_forces(copy, frames_, list, walls, settings_.contact, settings_.dt, state_.step + 1,
+                        {.update_springs = false, .observe = true, .records = records}, scratch_);
 }
 
 Observation Simulation::observe() const {
@@ -90,13 +101,7 @@ Observation Simulation::observe() const {
   o.step = state_.step;
   o.time = state_.time;
   o.kinetic = kinetic_energy(state_.bodies, state_.shapes);
-  // Re-run the force pass on copies, so that observing changes nothing.
-  SystemState copy = state_;
-  ContactList list = list_;
-  WallContacts walls = wall_contacts_;
-  // Tag it as the next evaluation so that live springs count, and do not advance them.
-  ContactTotals totals = compute_forces(copy, frames_, list, walls, settings_.contact, settings_.dt, state_.step + 1,
-                                        {.update_springs = false, .observe = true}, scratch_);
+  const ContactTotals totals = evaluate_unchanged(nullptr);
   o.elastic_energy = totals.elastic_energy;
   o.sphere_contacts = totals.sphere_contacts;
   o.body_contacts = totals.body_contacts;
@@ -118,12 +123,8 @@ Observation Simulation::observe() const {
 }
 
 std::vector<ContactRecord> Simulation::contacts() const {
-  SystemState copy = state_;
-  ContactList list = list_;
-  WallContacts walls = wall_contacts_;
   std::vector<ContactRecord> records;
-  compute_forces(copy, frames_, list, walls, settings_.contact, settings_.dt, state_.step + 1,
-                 {.update_springs = false, .observe = false, .records = &records}, scratch_);
+  evaluate_unchanged(&records);
   return records;
 }
 

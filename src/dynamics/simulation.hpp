@@ -73,6 +73,8 @@ class Simulation {
 
  private:
   void add_body_forces();
+  void check_box_reach() const;
+  ContactTotals evaluate_unchanged(std::vector<ContactRecord>* records) const;
   SystemState state_;
   ContactTotals last_totals_;
   SimulationSettings settings_;
