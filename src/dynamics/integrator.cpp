@@ -33,9 +33,7 @@ inline void rotate_about_axis(int k, double h, const Vec3& inertia, Quat& q, Vec
 Quat rotate_free(const Shape& shape, const Quat& q, const Vec3& angular_momentum, double dt,
                  RotationScheme scheme) {
   Quat out;
-  auto omega_at = [&](const Quat& at) {
-    return Vec3(at * (at.conjugate() * angular_momentum).cwiseQuotient(shape.inertia()));
-  };
+  auto omega_at = [&](const Quat& at) { return angular_velocity_of(shape, at, angular_momentum); };
   auto advance = [](const Quat& base, const Vec3& omega, const Quat& at, double h) {
     const Quat dq = Quat(0.0, omega.x(), omega.y(), omega.z()) * at;  // dq/dt = (0, w) q / 2
     Quat q1(base.w() + h * dq.w(), base.x() + h * dq.x(), base.y() + h * dq.y(), base.z() + h * dq.z());
@@ -52,7 +50,7 @@ Quat rotate_free(const Shape& shape, const Quat& q, const Vec3& angular_momentum
     out = Quat(2.0 * half.w() - full.w(), 2.0 * half.x() - full.x(), 2.0 * half.y() - full.y(),
                2.0 * half.z() - full.z());
   } else if (scheme == RotationScheme::explicit_euler) {
-    const Vec3 omega = q * (q.conjugate() * angular_momentum).cwiseQuotient(shape.inertia());
+    const Vec3 omega = omega_at(q);
     const Quat w(0.0, omega.x(), omega.y(), omega.z());
     const Quat dq = w * q;
     out = Quat(q.w() + 0.5 * dt * dq.w(), q.x() + 0.5 * dt * dq.x(), q.y() + 0.5 * dt * dq.y(),

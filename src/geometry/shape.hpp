@@ -59,6 +59,14 @@ Shape make_shape(std::string name, const SphereList& spheres, double mass,
 /// surface with a Fibonacci lattice of `samples` points).
 std::vector<int> exposed_spheres(const SphereList& spheres, double margin, int samples = 2000);
 
+/// Space-frame angular velocity of a body from its space-frame angular momentum,
+/// omega = R I^-1 R^T L (I diagonal in the body frame).
+inline Vec3 angular_velocity_of(const Shape& shape, const Quat& q, const Vec3& angular_momentum) {
+  if (shape.isotropic) return angular_momentum / shape.inertia().x();
+  const Vec3 body = q.conjugate() * angular_momentum;
+  return q * body.cwiseQuotient(shape.inertia());
+}
+
 /// The one-sphere shape of radius r at density 1: m = 4 pi r^3 / 3, I = 2/5 m r^2.
 Shape make_sphere_shape(std::string name, double radius);
 

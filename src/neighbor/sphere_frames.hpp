@@ -26,11 +26,5 @@ struct SphereFrames {
   void update(const SystemState& state);
 };
 
-/// Space-frame angular velocity of a body from its space-frame angular momentum.
-inline Vec3 angular_velocity_of(const Shape& shape, const Quat& q, const Vec3& angular_momentum) {
-  if (shape.isotropic) return angular_momentum / shape.inertia().x();
-  const Vec3 body = q.conjugate() * angular_momentum;
-  return q * body.cwiseQuotient(shape.inertia());
-}
 
 }  // namespace superdem
