@@ -1,6 +1,9 @@
 // superdem run CASE.json [--restart FILE] [-o DIR]: one simulation, logged, checkpointed and
 // resumable. A plain `run` in a folder that holds checkpoints resumes from the newest good one.
-// Exit codes: 0 finished; 2 bad input; 75 stopped by SIGTERM/SIGINT after writing a checkpoint.
+// Exit codes: 0 finished; 2 bad input; 4 the protocol did not finish within the case's `steps`
+// (a checkpoint is written: raise `steps` and run again to go on); 75 stopped by SIGTERM/SIGINT
+// after writing a checkpoint. While it runs, `progress.json` in the output folder says how far
+// it is (rewritten atomically about once a second) for `superdem campaign status`.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <csignal>
@@ -15,6 +18,7 @@
 #include "io/json_reader.hpp"
 #include "io/run_folder.hpp"
 #include "io/snapshot.hpp"
+#include "protocols/driver.hpp"
 
 namespace superdem {
 
@@ -23,7 +27,8 @@ namespace {
 volatile std::sig_atomic_t stop_requested = 0;
 extern "C" void request_stop(int) { stop_requested = 1; }
 
-constexpr int exit_stopped = 75;  // EX_TEMPFAIL: try again (resume) later
+constexpr int exit_stopped = 75;     // EX_TEMPFAIL: try again (resume) later
+constexpr int exit_unfinished = 4;   // the protocol needs more steps than the case allows
 
 nlohmann::json observation_json(const Observation& o) {
   return {{"step", o.step},
@@ -90,14 +95,22 @@ int run_command(int argc, char** argv) {
                                                           "--overwrite to start afresh",
                                                           fmt::join(refusals, "; ")));
   }
-  if (resumed && resumed->state.step > config.steps)
+  if (resumed && config.steps_given && resumed->state.step > config.steps)
     throw Error(restart.empty() ? folder.path() : restart,
                 fmt::format("the checkpoint is at step {}, past the case's {} steps", resumed->state.step, config.steps));
+  std::unique_ptr<RunDriver> driver = make_driver(config);
+  if (resumed) {
+    try {
+      driver->restore(nlohmann::json::parse(resumed->info.protocol));
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(restart.empty() ? folder.path() : restart, std::string("the checkpoint's protocol state is not JSON: ") + e.what());
+    }
+  }
   SystemState state = resumed ? std::move(resumed->state) : initial_state(config);
   Simulation sim(std::move(state), config.settings);
 
   if (overwrite) {
-    for (const char* name : {"result.json", "log.txt"}) std::filesystem::remove(folder.file(name));
+    for (const char* name : {"result.json", "log.txt", "progress.json"}) std::filesystem::remove(folder.file(name));
     std::filesystem::remove_all(folder.checkpoint_folder());
     std::filesystem::remove_all(folder.snapshot_folder());
   }
@@ -113,10 +126,13 @@ int run_command(int argc, char** argv) {
                           resumed->info.code_version);
   } else {
     header = fmt::format(
-        "# superdem {} case {}: {} bodies, {} spheres, dt {:.6g} (t_c/{:.1f}), {} steps, box {:.6g} x {:.6g} x {:.6g}\n"
+        "# superdem {} case {}: {} bodies, {} spheres, dt {:.6g} (t_c/{:.1f}), {}, box {:.6g} x {:.6g} x {:.6g}\n"
         "#{:>9} {:>12} {:>13} {:>13} {:>13} {:>13} {:>9} {:>9}\n",
         SUPERDEM_VERSION, config.name, sim.state().bodies.size(), spheres, config.settings.dt,
-        config.resolved["contact_time"].get<double>() / config.settings.dt, config.steps, sim.state().box.length.x(),
+        config.resolved["contact_time"].get<double>() / config.settings.dt,
+        config.protocol.is_null() ? fmt::format("{} steps", config.steps)
+                                  : "protocol " + config.protocol["type"].get<std::string>(),
+        sim.state().box.length.x(),
         sim.state().box.length.y(), sim.state().box.length.z(), "step", "time", "KE_trans", "KE_rot", "E_elastic",
         "pressure", "contacts", "bodypairs");
   }
@@ -131,58 +147,104 @@ int run_command(int argc, char** argv) {
   emit(header);
   if (!resumed) emit(log_line(sim.observe()));
 
-  const CheckpointInfo info{SUPERDEM_VERSION, config.resolved.dump(), digest, "{}"};
-  auto checkpoint = [&] { return folder.write_checkpoint_verified(sim.snapshot(), info, config.checkpoint_keep); };
+  auto checkpoint = [&] {
+    const CheckpointInfo info{SUPERDEM_VERSION, config.resolved.dump(), digest, driver->state_json().dump()};
+    return folder.write_checkpoint_verified(sim.snapshot(), info, config.checkpoint_keep);
+  };
   std::vector<SnapshotFrame> frames = list_snapshots(folder.snapshot_folder());
   std::erase_if(frames, [&](const SnapshotFrame& f) { return f.step > sim.state().step; });
+  auto snapshot = [&](bool contacts) {
+    const SnapshotFrame frame = write_snapshot(folder.snapshot_folder(), sim.snapshot(), contacts);
+    std::erase_if(frames, [&](const SnapshotFrame& f) { return f.step == frame.step; });
+    frames.push_back(frame);
+    write_xdmf(folder.snapshot_folder(), frames);
+  };
 
   std::signal(SIGTERM, request_stop);
   std::signal(SIGINT, request_stop);
-  const auto start = std::chrono::steady_clock::now();
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
   auto last_checkpoint = start;
+  auto last_progress = start - std::chrono::seconds(10);
   const std::int64_t first_step = sim.state().step;
-  while (sim.state().step < config.steps) {
-    sim.step();
-    const std::int64_t step = sim.state().step;
-    if (step % config.log_interval == 0 || step == config.steps) emit(log_line(sim.observe()));
-    if (config.snapshot_every_steps > 0 && step % config.snapshot_every_steps == 0) {
-      frames.push_back(write_snapshot(folder.snapshot_folder(), sim.snapshot(), config.snapshot_contacts));
-      write_xdmf(folder.snapshot_folder(), frames);
+  std::string phase = driver->phase();
+  auto write_progress = [&](const std::string& shown_phase) {
+    const double seconds = std::chrono::duration<double>(clock::now() - start).count();
+    const std::optional<double> fraction = driver->fraction(sim);
+    const nlohmann::json progress = {
+        {"phase", shown_phase},
+        {"step", sim.state().step},
+        {"time", sim.state().time},
+        {"fraction", fraction ? nlohmann::json(*fraction) : nlohmann::json(nullptr)},
+        {"steps_per_second", (sim.state().step - first_step) / std::max(seconds, 1e-9)},
+        {"updated", std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count()}};
+    write_atomically(folder.file("progress.json"), progress.dump() + "\n");
+    last_progress = clock::now();
+  };
+  while (!driver->finished(sim)) {
+    if (sim.state().step >= config.steps) {
+      const std::string file = checkpoint();
+      emit(fmt::format("# the protocol has not finished after the case's {} steps (phase {}); checkpoint {}; "
+                       "raise \"steps\" and run again to go on\n",
+                       config.steps, driver->phase(), file));
+      write_progress("unfinished");
+      std::fclose(log);
+      return exit_unfinished;
     }
-    const bool by_steps = config.checkpoint_every_steps > 0 && step % config.checkpoint_every_steps == 0;
-    const bool by_clock = config.checkpoint_every_minutes > 0 && step % 64 == 0 &&
-                          std::chrono::steady_clock::now() - last_checkpoint >
-                              std::chrono::duration<double, std::ratio<60>>(config.checkpoint_every_minutes);
+    const std::int64_t before = sim.state().step;
+    driver->advance(sim);
+    const std::int64_t step = sim.state().step;
+    // Drivers advance by blocks of steps; an event is due when the block crossed its multiple.
+    auto due = [&](std::int64_t every) { return every > 0 && step / every != before / every; };
+    if (driver->phase() != phase) {
+      phase = driver->phase();
+      emit(fmt::format("# step {}: phase {}\n", step, phase));
+    }
+    const bool finished = driver->finished(sim);
+    if (due(config.log_interval) || finished || step == config.steps) emit(log_line(sim.observe()));
+    if (due(config.snapshot_every_steps)) snapshot(config.snapshot_contacts);
+    const bool by_steps = due(config.checkpoint_every_steps);
+    const auto now = clock::now();
+    const bool by_clock = config.checkpoint_every_minutes > 0 &&
+                          now - last_checkpoint > std::chrono::duration<double, std::ratio<60>>(config.checkpoint_every_minutes);
     if (stop_requested) {
       const std::string file = checkpoint();
       emit(fmt::format("# stopped by a signal at step {}; checkpoint {}\n", step, file));
+      write_progress("stopped");
       std::fclose(log);
       return exit_stopped;
     }
-    if ((by_steps || by_clock) && step < config.steps) {
+    if ((by_steps || by_clock) && !finished) {
       checkpoint();
-      last_checkpoint = std::chrono::steady_clock::now();
+      last_checkpoint = clock::now();
     }
+    if (now - last_progress > std::chrono::seconds(1)) write_progress(phase);
   }
+  if (driver->final_snapshot()) snapshot(true);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::int64_t done = sim.state().step - first_step;
   const std::string final_checkpoint = checkpoint();
   std::fclose(log);
-  const nlohmann::json result = {
+  nlohmann::json result = {
       {"code_version", SUPERDEM_VERSION},
       {"case", config.resolved},
       {"case_digest", digest},
       {"bodies", sim.state().bodies.size()},
       {"spheres", spheres},
       {"final", observation_json(sim.observe())},
+      {"protocol", config.protocol.is_null() ? nlohmann::json(nullptr) : config.protocol["type"]},
       {"final_checkpoint", std::filesystem::path(final_checkpoint).filename().string()},
       {"performance",
        {{"wall_seconds_last_segment", seconds},
         {"steps_last_segment", done},
+        {"steps_total", sim.state().step},
+        {"simulated_time", sim.state().time},
         {"steps_per_second", done / std::max(seconds, 1e-12)},
         {"sphere_steps_per_second", static_cast<double>(done) * spheres / std::max(seconds, 1e-12)},
         {"list_builds", sim.list_builds()},
         {"candidate_pairs", sim.candidate_pairs()}}}};
+  if (!config.protocol.is_null()) result[config.protocol["type"].get<std::string>()] = driver->result(sim);
+  write_progress("finished");
   write_atomically(folder.file("result.json"), result.dump(2) + "\n");
   fmt::print("# {} steps in {:.3f} s: {:.4g} steps/s, {:.4g} sphere-steps/s; result in {}\n", done, seconds,
              done / std::max(seconds, 1e-12), static_cast<double>(done) * spheres / std::max(seconds, 1e-12),

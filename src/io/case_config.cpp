@@ -13,6 +13,7 @@
 #include "io/checkpoint.hpp"
 #include "io/json_reader.hpp"
 #include "io/shape_file.hpp"
+#include "protocols/packing.hpp"
 
 namespace superdem {
 
@@ -163,10 +164,23 @@ CaseConfig read_case(const nlohmann::json& json, const std::string& base_dir) {
                         : rotation == "richardson" ? RotationScheme::richardson
                                                    : RotationScheme::explicit_euler;
   out["rotation"] = rotation;
-  if (r.has("steps") == r.has("duration")) throw Error("/steps", "give exactly one of \"steps\" and \"duration\"");
-  c.steps = r.has("steps") ? r.integer("steps", 0, 1'000'000'000'000)
-                           : static_cast<std::int64_t>(std::llround(r.number("duration", 0.0, 1e12) / c.settings.dt));
-  out["steps"] = c.steps;
+  if (r.has("protocol")) {
+    const nlohmann::json& protocol = r.raw("protocol");
+    if (!protocol.is_object()) throw Error("/protocol", "must be an object, e.g. {\"type\": \"packing\"}");
+    const JsonReader p(protocol, "/protocol");
+    if (!p.has("type")) throw Error("/protocol/type", "missing: the protocol's type (\"packing\")");
+    if (c.walls_x) throw Error("/protocol", "the packing protocol compresses a periodic box: /box/x must be \"periodic\"");
+    c.protocol = packing_settings_json(read_packing_settings(protocol, "/protocol"));
+    out["protocol"] = c.protocol;
+  }
+  if (r.has("steps") && r.has("duration")) throw Error("/steps", "give only one of \"steps\" and \"duration\"");
+  c.steps_given = r.has("steps") || r.has("duration");
+  if (!c.steps_given && c.protocol.is_null())
+    throw Error("/steps", "give \"steps\" or \"duration\" (or a \"protocol\", which decides when the run ends)");
+  c.steps = r.has("steps")      ? r.integer("steps", 0, 1'000'000'000'000)
+            : r.has("duration") ? static_cast<std::int64_t>(std::llround(r.number("duration", 0.0, 1e12) / c.settings.dt))
+                                : std::numeric_limits<std::int64_t>::max();
+  if (c.steps_given) out["steps"] = c.steps;
   c.seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   out["seed"] = c.seed;
   c.log_interval = r.integer_or("log_interval", 1000, 1, 1'000'000'000);

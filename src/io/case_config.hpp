@@ -29,7 +29,11 @@ struct CaseConfig {
   bool walls_x = false;                   ///< flat walls at both x faces (x not periodic)
   SimulationSettings settings;
   double dt_over_contact_time = 0.02;     ///< used when dt is not given: dt = t_c / 50
-  std::int64_t steps = 0;
+  std::int64_t steps = 0;                 ///< the run length; with a protocol, the most steps it may take
+  bool steps_given = false;               ///< "steps" or "duration" was in the case
+  /// The protocol that drives the run (resolved, every default filled in; null: a plain run of
+  /// `steps` steps). {"type": "packing", ...}: protocols/packing.hpp.
+  nlohmann::json protocol;
   std::uint64_t seed = 1;
   std::int64_t log_interval = 1000;
   double initial_speed = 0.0;             ///< rms speed per velocity component of the random start

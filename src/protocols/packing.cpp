@@ -15,44 +15,90 @@ const char* names[] = {"compress", "relax", "hold", "done"};
 
 double log_length(const Simulation& sim) { return std::log(sim.state().box.length.x()); }
 
+/// The elastic energy a packing of these bodies has at the target pressure, roughly: one
+/// contact per body carrying f = P kn r^2 (r the mean bounding radius), E = f^2 / (2 kn). The
+/// quiet test of a probe uses it when the packing has (almost) no contacts, so that a gas at
+/// rest counts as quiet.
+double energy_floor(const Simulation& sim, double target_pressure) {
+  const SystemState& s = sim.state();
+  double r2 = 0.0;
+  for (int k : s.bodies.shape) r2 += s.shapes[k].bounding_radius * s.shapes[k].bounding_radius;
+  const double n = static_cast<double>(s.bodies.size());
+  const double f_over_kn = target_pressure * r2 / std::max(n, 1.0);
+  return 0.5 * n * sim.settings().contact.kn * f_over_kn * f_over_kn;
+}
+
 }  // namespace
 
 std::string PackingProtocol::phase_name() const { return names[static_cast<int>(phase_)]; }
 
+double PackingProtocol::progress() const {
+  if (phase_ == PackingPhase::done) return 1.0;
+  if (!jammed_ || pressure_ <= 0.0) return probing_ ? 0.5 : 0.25;
+  // Jammed: how close log P_c is to log P_target, from a decade away.
+  const double decades = std::abs(std::log10(pressure_ / settings_.target_pressure));
+  return std::clamp(0.9 - 0.4 * std::min(decades, 1.0), 0.5, 0.95);
+}
+
 void PackingProtocol::start(PackingPhase phase, const Simulation& sim) {
   phase_ = phase;
   phase_started_ = sim.state().time;
+  if (phase == PackingPhase::compress) {
+    stage_start_log_length_ = log_length(sim);
+    stage_started_ = true;
+  }
 }
 
-void PackingProtocol::choose_next_box(const Simulation& sim) {
-  // A secant step on P_c(ln L) from the last two probes at rest, bounded by the stage strain;
-  // without a usable slope (the first probes, or an unjammed one at P_c = 0), a fixed stage:
-  // compress below the target, expand by a quarter stage above it.
+namespace {
+
+/// Under d ln L = -e every body-body sphere contact closes by e (n . R): dP_c / de.
+double affine_bulk_modulus(const Simulation& sim) {
+  double bulk = 0.0;
+  for (const ContactRecord& c : sim.contacts())
+    if (c.body_j >= 0) bulk += c.normal.dot(c.branch) * c.normal.dot(c.branch);
+  return bulk / (3.0 * sim.state().box.volume());
+}
+
+}  // namespace
+
+void PackingProtocol::probe(const Simulation& sim) {
+  // The packing is at rest (or as near as relax_time allows): P_c decides the next box.
+  ++probes_;
   const double here = log_length(sim);
   const double target = settings_.target_pressure;
-  double step = pressure_ < target ? -settings_.stage_strain : 0.25 * settings_.stage_strain;
-  if (previous_ && pressure_ > 0.0 && previous_->second > 0.0 && previous_->first != here) {
-    const double slope = (pressure_ - previous_->second) / (here - previous_->first);  // < 0: compressing raises P
-    if (slope < 0.0) step = std::clamp((target - pressure_) / slope, -settings_.stage_strain, settings_.stage_strain);
+  if (pressure_ <= 1e-3 * target) {
+    // Not jammed (a residual P_c of a thousandth of the target is a few grazing contacts).
+    target_log_length_ = jammed_ ? std::optional(here - 0.25 * settings_.stage_strain) : std::nullopt;
+    return;
+  }
+  jammed_ = true;
+  const double bulk = affine_bulk_modulus(sim);
+  double modulus = bulk;
+  if (previous_ && previous_->first != here && previous_->second > 1e-3 * target) {
+    const double secant = (previous_->second - pressure_) / (here - previous_->first);  // dP / d(-ln L)
+    if (secant >= 0.1 * bulk && secant <= bulk) modulus = secant;
   }
   previous_ = std::make_pair(here, pressure_);
-  target_log_length_ = here + step;
-  target_set_ = true;
-  ++probes_;
+  double step = modulus > 0.0 ? (pressure_ - target) / modulus : -settings_.stage_strain;
+  // A packing near jamming creeps: at rest after each small compression its P_c is lower
+  // than before (measured, 1000 frictionless spheres: 40 probes creeping at 3e-6), and B_a,
+  // far stiffer than such a packing, keeps the steps tiny. Each further probe below the target
+  // doubles the step (a line search); one above it ends the doubling.
+  under_target_ = pressure_ < target ? under_target_ + 1 : 0;
+  if (under_target_ > 1) step *= std::pow(2.0, std::min<std::int64_t>(under_target_ - 1, 20));
+  target_log_length_ = here + std::clamp(step, -settings_.stage_strain, settings_.stage_strain);
 }
 
 bool PackingProtocol::advance(Simulation& sim) {
   if (phase_ == PackingPhase::done) return true;
   const double dt = sim.settings().dt;
-  if (phase_ == PackingPhase::compress && !target_set_) {
-    target_log_length_ = log_length(sim) - settings_.stage_strain;
-    target_set_ = true;
-  }
+  if (phase_ == PackingPhase::compress && !stage_started_) start(PackingPhase::compress, sim);
   sim.mutable_settings().drag_time = phase_ == PackingPhase::hold ? 0.0 : settings_.drag_time;
+  const double bound = (probing_ ? settings_.probe_compression_rate : settings_.compression_rate) * dt;
   for (std::int64_t k = 0; k < settings_.measure_every; ++k) {
     if (phase_ == PackingPhase::compress) {
-      const double gap = target_log_length_ - log_length(sim);
-      const double move = std::clamp(gap, -settings_.compression_rate * dt, settings_.compression_rate * dt);
+      double move = -bound;
+      if (target_log_length_) move = std::clamp(*target_log_length_ - log_length(sim), -bound, bound);
       if (move != 0.0) sim.scale_box(Vec3::Constant(std::exp(move)));
     }
     sim.step(k + 1 == settings_.measure_every);
@@ -67,32 +113,32 @@ bool PackingProtocol::advance(Simulation& sim) {
   const double target = settings_.target_pressure;
   const bool in_tolerance = std::abs(pressure_ / target - 1.0) <= settings_.tolerance;
   switch (phase_) {
-    case PackingPhase::compress:
-      if (std::abs(target_log_length_ - log_length(sim)) < 1e-12) {
-        // Far below the target (a gas), no probe is worth a relaxation: keep compressing.
-        if (probes_ == 0 && pressure_ < 0.1 * target) {
-          target_log_length_ -= settings_.stage_strain;
-        } else {
-          start(PackingPhase::relax, sim);
-        }
-      }
+    case PackingPhase::compress: {
+      if (!probing_ && totals.elastic_energy >= settings_.probe_energy_ratio * kinetic && kinetic > 0.0) probing_ = true;
+      const bool stage_over = target_log_length_ ? std::abs(*target_log_length_ - log_length(sim)) < 1e-12
+                                                 : stage_start_log_length_ - log_length(sim) >= settings_.stage_strain;
+      if (probing_ && stage_over) start(PackingPhase::relax, sim);
       break;
-    case PackingPhase::relax:
-      if (kinetic <= settings_.quiet_fraction * totals.elastic_energy || elapsed >= settings_.relax_time) {
+    }
+    case PackingPhase::relax: {
+      const double floor = energy_floor(sim, target);
+      if (kinetic <= settings_.quiet_fraction * std::max(totals.elastic_energy, floor) ||
+          elapsed >= settings_.relax_time) {
         if (in_tolerance && totals.elastic_energy > 0.0) {
           start(PackingPhase::hold, sim);
         } else {
-          choose_next_box(sim);
+          probe(sim);
           start(PackingPhase::compress, sim);
         }
       }
       break;
+    }
     case PackingPhase::hold:
       if (elapsed >= settings_.hold_time) {
         if (judge(sim)) {
           phase_ = PackingPhase::done;
         } else {
-          choose_next_box(sim);
+          probe(sim);
           start(PackingPhase::compress, sim);
         }
       }
@@ -109,15 +155,20 @@ bool PackingProtocol::judge(const Simulation& sim) {
   double mean_normal = 0.0;
   for (const ContactRecord& c : contacts) mean_normal += std::abs(c.normal_force);
   mean_normal = contacts.empty() ? 0.0 : mean_normal / contacts.size();
-  double worst_force = 0.0;
+  double worst_force = 0.0, worst_torque = 0.0;
   for (const Vec3& f : sim.state().bodies.force) worst_force = std::max(worst_force, f.norm());
+  for (const Vec3& t : sim.state().bodies.torque) worst_torque = std::max(worst_torque, t.norm());
   const double kinetic_ratio = o.elastic_energy > 0 ? o.kinetic.total() / o.elastic_energy : INFINITY;
   const double force_ratio = mean_normal > 0 ? worst_force / mean_normal : INFINITY;
   audit_ = {{"time", sim.state().time},
             {"pressure", o.pressure / sim.settings().contact.kn},
             {"contact_pressure", pressure_},
+            {"kinetic_energy", o.kinetic.total()},
+            {"elastic_energy", o.elastic_energy},
             {"kinetic_over_elastic", kinetic_ratio},
             {"max_net_force_over_mean_contact_force", force_ratio},
+            {"max_net_torque", worst_torque},
+            {"mean_contact_normal_force", mean_normal},
             {"probes", probes_},
             {"criteria",
              {{"target_pressure", settings_.target_pressure},
@@ -130,9 +181,18 @@ bool PackingProtocol::judge(const Simulation& sim) {
 }
 
 nlohmann::json PackingProtocol::state_json() const {
-  nlohmann::json j = {{"type", "packing"},         {"phase", phase_name()},    {"pressure", pressure_},
-                      {"phase_started", phase_started_}, {"target_log_length", target_log_length_},
-                      {"target_set", target_set_}, {"probes", probes_},        {"audit", audit_}};
+  nlohmann::json j = {{"type", "packing"},
+                      {"phase", phase_name()},
+                      {"pressure", pressure_},
+                      {"phase_started", phase_started_},
+                      {"stage_start_log_length", stage_start_log_length_},
+                      {"stage_started", stage_started_},
+                      {"probing", probing_},
+                      {"jammed", jammed_},
+                      {"probes", probes_},
+                      {"under_target", under_target_},
+                      {"audit", audit_}};
+  j["target_log_length"] = target_log_length_ ? nlohmann::json(*target_log_length_) : nlohmann::json(nullptr);
   j["previous"] = previous_ ? nlohmann::json({previous_->first, previous_->second}) : nlohmann::json(nullptr);
   return j;
 }
@@ -145,10 +205,15 @@ void PackingProtocol::restore(const nlohmann::json& state) {
     phase_ = static_cast<PackingPhase>(it - std::begin(names));
     pressure_ = state.at("pressure").get<double>();
     phase_started_ = state.at("phase_started").get<double>();
-    target_log_length_ = state.at("target_log_length").get<double>();
-    target_set_ = state.at("target_set").get<bool>();
+    stage_start_log_length_ = state.at("stage_start_log_length").get<double>();
+    stage_started_ = state.at("stage_started").get<bool>();
+    probing_ = state.at("probing").get<bool>();
+    jammed_ = state.at("jammed").get<bool>();
     probes_ = state.at("probes").get<std::int64_t>();
+    under_target_ = state.at("under_target").get<std::int64_t>();
     audit_ = state.at("audit");
+    const nlohmann::json& target = state.at("target_log_length");
+    target_log_length_ = target.is_null() ? std::nullopt : std::optional(target.get<double>());
     const nlohmann::json& previous = state.at("previous");
     previous_ = previous.is_null() ? std::nullopt
                                    : std::optional(std::make_pair(previous[0].get<double>(), previous[1].get<double>()));
@@ -164,7 +229,9 @@ PackingSettings read_packing_settings(const nlohmann::json& object, const std::s
   s.target_pressure = r.number_or("target_pressure", s.target_pressure, 1e-12, 1.0);
   s.tolerance = r.number_or("tolerance", s.tolerance, 1e-6, 1.0);
   s.compression_rate = r.number_or("compression_rate", s.compression_rate, 1e-9, 10.0);
+  s.probe_compression_rate = r.number_or("probe_compression_rate", s.probe_compression_rate, 1e-9, 10.0);
   s.stage_strain = r.number_or("stage_strain", s.stage_strain, 1e-9, 1.0);
+  s.probe_energy_ratio = r.number_or("probe_energy_ratio", s.probe_energy_ratio, 0.0, 1e6);
   s.drag_time = r.number_or("drag_time", s.drag_time, 1e-6, 1e9);
   s.relax_time = r.number_or("relax_time", s.relax_time, 0.0, 1e9);
   s.quiet_fraction = r.number_or("quiet_fraction", s.quiet_fraction, 0.0, 1e9);
@@ -175,6 +242,24 @@ PackingSettings read_packing_settings(const nlohmann::json& object, const std::s
   s.max_time = r.number_or("max_time", s.max_time, 0.0, 1e12);
   r.finish();
   return s;
+}
+
+nlohmann::json packing_settings_json(const PackingSettings& s) {
+  return {{"type", "packing"},
+          {"target_pressure", s.target_pressure},
+          {"tolerance", s.tolerance},
+          {"compression_rate", s.compression_rate},
+          {"probe_compression_rate", s.probe_compression_rate},
+          {"stage_strain", s.stage_strain},
+          {"probe_energy_ratio", s.probe_energy_ratio},
+          {"drag_time", s.drag_time},
+          {"relax_time", s.relax_time},
+          {"quiet_fraction", s.quiet_fraction},
+          {"hold_time", s.hold_time},
+          {"kinetic_fraction", s.kinetic_fraction},
+          {"force_fraction", s.force_fraction},
+          {"measure_every", s.measure_every},
+          {"max_time", s.max_time}};
 }
 
 }  // namespace superdem

@@ -1,26 +1,48 @@
 #pragma once
 /// Isotropic compression of a periodic packing to a mechanically stable state at a target
 /// pressure (PHYSICS.md §5). The protocol drives the box and owns the stopping rule; it has no
-/// physics of its own. It searches the box size by secant steps, each probe judged at rest:
-///  1. compress: the box shrinks at `compression_rate` (strain rate of L) with a viscous drag,
-///     by `stage_strain` in ln L per stage: fast, so that cube-like bodies have no time to
-///     order (slow servo compression orders them: ../shared/anchors/lammps/README.md); while
-///     P_c stays below a tenth of the target (a gas) the stages follow each other directly;
-///  2. relax: box fixed, drag on, until the kinetic energy is below `quiet_fraction` of the
-///     elastic energy (or `relax_time` has passed). The contact pressure P_c (the virial: the
-///     collisions of a gas also make pressure, which is not jamming) of two probes gives the
-///     next box size by a secant step toward the target, at most one stage;
+/// physics of its own. Pressures are in kn/a (dimensionless, as the study quotes them); P_c is
+/// the contact part of the pressure (the virial), because the collisions of a gas also make
+/// pressure, which is not jamming.
+///
+///  1. compress: the box shrinks at `compression_rate` (|d ln L/dt|) with a viscous drag of time
+///     `drag_time`. Fast, so that cube-like bodies have no time to order (a slow servo orders
+///     them: ../shared/anchors/lammps/README.md). A gas is compressed without stopping until
+///     the elastic energy of the moving packing reaches `probe_energy_ratio` of its kinetic
+///     energy: the contacts of a gas are brief collisions, so its elastic energy is the
+///     kinetic energy times (collision time / free time), far below it, and it rises to the
+///     kinetic energy only when contacts last, as a network forms. (The pressure is no such
+///     sign: drag and collisions raise it far below jamming, the LAMMPS note; the mean
+///     contact number of the moving gas passes 1 far below jamming too, measured.) From then
+///     on the box shrinks at `probe_compression_rate` (slower: near jamming a slower compression
+///     packs frictionless spheres closer, toward random close packing; measured: 0.05 gave
+///     phi 0.631 for 500 spheres) and every stage is `stage_strain` in ln L followed by a probe,
+///     until a probe finds the
+///     packing jammed; after that a stage ends at the box the last probe chose.
+///  2. relax (a probe): box fixed, drag on, until the kinetic energy is below `quiet_fraction`
+///     of the elastic energy (of an energy floor when there are no contacts, see energy_floor)
+///     or `relax_time` has passed. Then P_c is measured at rest. Below a thousandth of the
+///     target the packing is not jammed: compress another stage. A jammed probe chooses the
+///     next box by a Newton step on P_c(ln L) with the packing's affine bulk modulus
+///     B_a = sum_c (n.R)^2 / (3V) (per body-body sphere contact, R the branch between the body
+///     centres; same units as P_c), or with the secant slope of the last two jammed probes when
+///     it lies between B_a / 10 and B_a. B_a bounds the true modulus from above (non-affine
+///     relaxation only softens), so Newton steps undershoot and the approach is monotone: no
+///     overshoot that unjams the packing again. Steps are bounded by one stage. A packing that
+///     creeps (P_c at rest keeps falling below the target) gets doubling steps.
+///     Tried and measured worse (500 spheres, mu 0 and 1; the notes in README): a servo on the
+///     box with a drag (creeps for 100 time units), the same with FIRE at a fixed box (166 and
+///     133 time units against 36 and 97 here).
 ///  3. hold: within `tolerance` of the target, the box stays fixed with the drag *off* for
 ///     `hold_time` (drag can make an unjammed packing look static); the state is done when P_c
 ///     is still within the tolerance, the kinetic energy is below `kinetic_fraction` of the
 ///     elastic energy and the largest net force on a body below `force_fraction` of the mean
 ///     contact force; otherwise the search goes on from the pressure it found.
-/// Pressures are in kn/a (dimensionless, as the study quotes them).
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <utility>
 #include <string>
+#include <utility>
 
 #include "dynamics/simulation.hpp"
 
@@ -29,11 +51,13 @@ namespace superdem {
 struct PackingSettings {
   double target_pressure = 1e-5;   ///< P a / kn
   double tolerance = 0.05;         ///< relative, on the contact pressure
-  double compression_rate = 0.05;  ///< |d ln L / dt| while the box moves, per unit time
-  double stage_strain = 0.005;     ///< ln L per compression stage before the upper bracket is found
+  double compression_rate = 0.05;  ///< |d ln L / dt| of the gas, per unit time
+  double probe_compression_rate = 0.01;  ///< |d ln L / dt| once the probes have begun
+  double stage_strain = 0.005;     ///< largest ln L change of one compression stage
+  double probe_energy_ratio = 0.5; ///< E_elastic / E_kinetic of the moving packing that starts the probes
   double drag_time = 0.1;          ///< viscous drag time while compressing and relaxing
   double relax_time = 2.0;         ///< longest relaxation of one probe, in time units
-  double quiet_fraction = 1e-3;    ///< a probe is at rest when KE <= this x elastic energy
+  double quiet_fraction = 1e-4;    ///< a probe is at rest when KE <= this x elastic energy
   double hold_time = 2.0;          ///< the drag-off test, in time units
   double kinetic_fraction = 1e-3;  ///< KE / elastic energy at the end, at most
   double force_fraction = 1e-2;    ///< max |net force| / mean |contact normal force| at the end, at most
@@ -52,9 +76,13 @@ class PackingProtocol {
 
   PackingPhase phase() const { return phase_; }
   std::string phase_name() const;
+  bool done() const { return phase_ == PackingPhase::done; }
   double contact_pressure() const { return pressure_; }  ///< last measured, in kn/a
   std::int64_t probes() const { return probes_; }
+  bool jammed() const { return jammed_; }
   const PackingSettings& settings() const { return settings_; }
+  /// A rough progress figure in [0, 1] for progress lines: log P_c on the way to the target.
+  double progress() const;
 
   /// Protocol state for checkpoints, and its inverse.
   nlohmann::json state_json() const;
@@ -64,20 +92,25 @@ class PackingProtocol {
 
  private:
   void start(PackingPhase phase, const Simulation& sim);
-  void choose_next_box(const Simulation& sim);
+  void probe(const Simulation& sim);
   bool judge(const Simulation& sim);
   PackingSettings settings_;
   PackingPhase phase_ = PackingPhase::compress;
-  double pressure_ = 0.0;
+  double pressure_ = 0.0;                  ///< P_c of the last measurement
   double phase_started_ = 0.0;             ///< simulated time
-  double target_log_length_ = 0.0;         ///< ln L the box moves to in `compress`
-  bool target_set_ = false;
-  std::optional<std::pair<double, double>> previous_;  ///< (ln L, P_c) of the previous probe at rest
+  double stage_start_log_length_ = 0.0;    ///< ln L where the compression stage began
+  bool stage_started_ = false;
+  bool probing_ = false;                   ///< the moving packing has reached probe_energy_ratio
+  bool jammed_ = false;                    ///< a probe at rest has found P_c > 0
+  std::optional<double> target_log_length_;  ///< ln L the stage moves to (jammed packings)
+  std::optional<std::pair<double, double>> previous_;  ///< (ln L, P_c) of the previous jammed probe
   std::int64_t probes_ = 0;
+  std::int64_t under_target_ = 0;          ///< consecutive jammed probes below the target
   nlohmann::json audit_ = nlohmann::json::object();
 };
 
 /// Reads the "protocol" object of a case ({"type": "packing", ...}); errors name the path.
 PackingSettings read_packing_settings(const nlohmann::json& object, const std::string& path);
+nlohmann::json packing_settings_json(const PackingSettings& s);
 
 }  // namespace superdem

@@ -59,7 +59,16 @@ TEST(CaseConfig, EveryBadKeyIsNamedByItsPath) {
   EXPECT_NE(with([](auto& j) { j["shapes"][0]["file"] = "/no/such.txt"; j["shapes"][0].erase("sphere"); })
                 .find("/no/such.txt"),
             std::string::npos);
-  EXPECT_NE(with([](auto& j) { j["duration"] = 1.0; }).find("exactly one of \"steps\" and \"duration\""), std::string::npos);
+  EXPECT_NE(with([](auto& j) { j["duration"] = 1.0; }).find("/steps: give only one of \"steps\" and \"duration\""),
+            std::string::npos);
+  EXPECT_NE(with([](auto& j) { j.erase("steps"); }).find("/steps: give \"steps\" or \"duration\" (or a \"protocol\""),
+            std::string::npos);
+  EXPECT_NE(with([](auto& j) { j["protocol"] = {{"type", "packing"}, {"target_presure", 1e-4}}; })
+                .find("/protocol/target_presure: unknown key"),
+            std::string::npos);
+  EXPECT_NE(with([](auto& j) { j["protocol"] = {{"target_pressure", 1e-4}}; }).find("/protocol/type: missing"),
+            std::string::npos);
+  EXPECT_NE(with([](auto& j) { j["protocol"] = {{"type", "tumble"}}; }).find("/protocol/type"), std::string::npos);
   EXPECT_NE(with([](auto& j) { j["box"]["size"] = {10, 10}; }).find("/box"), std::string::npos);
   EXPECT_NE(with([](auto& j) { j["rotation"] = "euler"; }).find("/rotation"), std::string::npos);
   EXPECT_NE(with([](auto& j) { j["shapes"].push_back({{"name", "ball"}, {"sphere", 2.0}}); }).find("duplicate shape name"),

@@ -1,0 +1,43 @@
+#pragma once
+/// What drives a run: a plain run of a case's `steps`, or a protocol (protocols/packing.hpp)
+/// that decides when the run is over. The run command (cli/run_command.cpp) owns files, logs,
+/// signals and checkpoints; a driver owns only the physics schedule and its own state, which
+/// goes into every checkpoint (CheckpointInfo::protocol) so a resumed run continues bit for bit.
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "dynamics/simulation.hpp"
+#include "io/case_config.hpp"
+
+namespace superdem {
+
+class RunDriver {
+ public:
+  virtual ~RunDriver() = default;
+  /// Advances the simulation by at least one step.
+  virtual void advance(Simulation& sim) = 0;
+  virtual bool finished(const Simulation& sim) const = 0;
+  /// Phase name and progress in [0, 1] (nullopt when unknown) for progress lines.
+  virtual std::string phase() const = 0;
+  virtual std::optional<double> fraction(const Simulation& sim) const = 0;
+  /// The driver's state for checkpoints ("{}" for a plain run) and its inverse.
+  virtual nlohmann::json state_json() const = 0;
+  virtual void restore(const nlohmann::json& state) = 0;
+  /// What the driver adds to result.json (measurements of the final state).
+  virtual nlohmann::json result(const Simulation& sim) const = 0;
+  /// The final state is worth a snapshot with its contacts (for the renderer and analysis).
+  virtual bool final_snapshot() const = 0;
+};
+
+/// The driver a case asks for.
+std::unique_ptr<RunDriver> make_driver(const CaseConfig& config);
+
+/// Every measurement of PHYSICS.md §6 on a (packed) state: phi, z with and without rattlers,
+/// sphere contacts per body pair, g(r), contact topology, P(f), the stress tensor, kinetic
+/// energy, cubatic order and the stability audit.
+nlohmann::json measure_packing(const Simulation& sim);
+
+}  // namespace superdem
