@@ -7,5 +7,6 @@ namespace superdem {
 int run_command(int argc, char** argv);    ///< superdem run case.json
 int clump_command(int argc, char** argv);  ///< superdem clump --s S ...
 int bench_command(int argc, char** argv);  ///< superdem bench
+int campaign_command(int argc, char** argv);  ///< superdem campaign run|status FILE
 
 }  // namespace superdem
