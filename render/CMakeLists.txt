@@ -7,7 +7,7 @@ find_package(PNG REQUIRED)
 
 add_library(superdem_render STATIC
   camera.cpp cli.cpp colour.cpp gl_context.cpp legend.cpp occlusion.cpp png_io.cpp renderer.cpp
-  scene_build.cpp scene_io.cpp superball_mesh.cpp visibility.cpp)
+  scene_build.cpp scene_io.cpp state_input.cpp structure.cpp superball_mesh.cpp visibility.cpp)
 target_include_directories(superdem_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(superdem_render PUBLIC superdem_lib PkgConfig::OSMESA PNG::PNG)
 

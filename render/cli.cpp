@@ -1,6 +1,7 @@
 #include "cli.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -10,7 +11,10 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <filesystem>
 #include <memory>
+#include <numbers>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "gl_context.hpp"
@@ -20,6 +24,11 @@
 #include "renderer.hpp"
 #include "scene.hpp"
 #include "scene_build.hpp"
+#include "state_input.hpp"
+#include "structure.hpp"
+#include "dynamics/simulation.hpp"
+#include "measure/body_contacts.hpp"
+#include "measure/contact_topology.hpp"
 
 namespace superdem::render {
 namespace {
@@ -60,6 +69,7 @@ struct ClumpOptions {
 
 struct PackingOptions {
   std::string states, clump;
+  std::vector<double> s;
   std::string colour_by = "orientation";
   std::string axis = "z";
   std::string scalar, scalar_name = "scalar", species;
@@ -72,10 +82,21 @@ struct PackingOptions {
   std::string colour = "#8fb3d9";
 };
 
+struct StructureOptions {
+  std::string input, clump, kind, report;
+  std::vector<double> s;
+  std::string neighbours = "none";
+  std::string draw = "spheres";
+  bool surface = false;
+  double face_angle = 20.0;
+  double faded_alpha = 0.18;
+};
+
 struct Options {
   CommonOptions common;
   ClumpOptions clump;
   PackingOptions packing;
+  StructureOptions structure;
 };
 
 void add_common(CLI::App& app, CommonOptions& o, const char* default_camera) {
@@ -138,16 +159,20 @@ CLI::App* add_clump_command(CLI::App& app, ClumpOptions& o, CommonOptions& commo
 
 CLI::App* add_packing_command(CLI::App& app, PackingOptions& o, CommonOptions& common) {
   CLI::App* sub = app.add_subcommand("packing", "every body of a packing");
-  sub->add_option("states,--states", o.states, "body states file (id x y z qw qx qy qz ...)");
-  sub->add_option("--clump", o.clump, "clump file of every body's shape");
+  sub->add_option("states,--states", o.states,
+                  "snapshot or checkpoint (.h5), or body states text file (id x y z qw qx qy qz ...)");
+  sub->add_option("--clump", o.clump,
+                  "clump file of every body's shape (text states; snapshots without shapes)");
+  sub->add_option("--s", o.s, "superball exponent(s): one for all shapes or one per shape");
   sub->add_option("--colour-by", o.colour_by)
-      ->check(CLI::IsMember({"body", "orientation", "species", "scalar", "uniform"}));
+      ->check(CLI::IsMember({"body", "orientation", "species", "scalar", "contacts", "uniform"}));
   sub->add_option("--axis", o.axis, "world axis of the orientation colouring")
       ->check(CLI::IsMember({"x", "y", "z"}));
   sub->add_option("--scalar", o.scalar, "file of `id value` lines, for --colour-by scalar");
   sub->add_option("--scalar-name", o.scalar_name, "what the scalar is");
   sub->add_option("--species", o.species, "file of `id species` lines");
-  sub->add_option("--range", o.range, "colour range of the scalar, lo hi")->expected(2);
+  sub->add_option("--range", o.range, "colour range of the scalar or contact count, lo hi")
+      ->expected(2);
   sub->add_option("--draw", o.draw, "clump spheres or ideal superball meshes")
       ->check(CLI::IsMember({"spheres", "superballs"}));
   sub->add_flag("--clip", o.clip, "cut at the periodic box, periodic images filling it");
@@ -157,6 +182,31 @@ CLI::App* add_packing_command(CLI::App& app, PackingOptions& o, CommonOptions& c
   sub->add_flag("--surface", o.surface, "draw each ideal superball translucent over its spheres");
   sub->add_option("--colour", o.colour, "body colour for --colour-by uniform");
   add_common(*sub, common, "iso");
+  return sub;
+}
+
+CLI::App* add_structure_command(CLI::App& app, StructureOptions& o, CommonOptions& common) {
+  CLI::App* sub = app.add_subcommand(
+      "structure", "the most typical face-face, edge-face pair or face-face-face chain of a packing");
+  sub->add_option("input,--input", o.input, "snapshot or checkpoint (.h5), or body states file");
+  sub->add_option("--kind", o.kind, "face-face, edge-face or face-face-face")
+      ->check(CLI::IsMember({"face-face", "edge-face", "face-face-face"}));
+  sub->add_option("--clump", o.clump, "clump file of every body's shape (text states)");
+  sub->add_option("--s", o.s, "superball exponent(s): one for all shapes or one per shape");
+  sub->add_option("--neighbours", o.neighbours,
+                  "the structure's other contacting bodies: none, or faded (translucent)")
+      ->check(CLI::IsMember({"none", "faded"}));
+  sub->add_option("--faded-alpha", o.faded_alpha, "opacity of faded neighbours")
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--draw", o.draw, "clump spheres or ideal superball meshes")
+      ->check(CLI::IsMember({"spheres", "superballs"}));
+  sub->add_flag("--surface", o.surface, "draw each ideal superball translucent over its spheres");
+  sub->add_option("--face-angle", o.face_angle,
+                  "contact topology: a side within this angle of <100> is a face (degrees)")
+      ->check(CLI::Range(1.0, 22.5));
+  sub->add_option("--report", o.report,
+                  "JSON file with the choice and the rule's numbers (default: OUTPUT with .json)");
+  add_common(*sub, common, "oblique");
   return sub;
 }
 
@@ -223,6 +273,8 @@ struct Frame {
   PlacedScene scene;
   std::vector<ShapeGeometry> shapes;
   std::vector<BoundingSphere> bounds;
+  /// What must lie between the near and far planes, when more than `bounds` (faded context).
+  std::vector<BoundingSphere> depth_bounds;
   DrawOptions draw;
   double ao_radius = 0.5;
 };
@@ -260,6 +312,7 @@ int render_frame(Frame& f, const CommonOptions& o,
   CameraPreset preset = *camera_preset(o.camera);
   if (!o.eye.empty())
     preset.to_eye = vec_option(o.eye) - (o.target.empty() ? Vec3::Zero() : vec_option(o.target));
+  if (!o.up.empty()) preset.up = vec_option(o.up);
   const int width = o.size.empty() ? 1600 : o.size[0];
   int height = o.size.size() > 1 ? o.size[1] : 0;
   if (width < 1 || height < 0) throw Error("--size", "the image size must be positive");
@@ -267,7 +320,12 @@ int render_frame(Frame& f, const CommonOptions& o,
     const double aspect = bounds_aspect(f.bounds, preset);
     height = std::max(1, static_cast<int>(std::lround(width / aspect)));
   }
-  const Camera camera = make_camera(o, f.bounds, width, height);
+  Camera camera = make_camera(o, f.bounds, width, height);
+  if (!f.depth_bounds.empty()) {
+    std::vector<BoundingSphere> all = f.bounds;
+    all.insert(all.end(), f.depth_bounds.begin(), f.depth_bounds.end());
+    fit_depth_range(camera, all);
+  }
   f.draw.pixels_per_a = pixels_per_unit(camera, height);
   f.draw.surface_colour = colour_option(o.surface_colour, "--surface-colour");
   f.draw.surface_alpha = o.surface_alpha;
@@ -374,10 +432,15 @@ int run_clump(const ClumpOptions& o, const CommonOptions& common) {
 }
 
 int run_packing(const PackingOptions& o, const CommonOptions& common) {
-  if (o.states.empty()) throw Error("packing", "give the body states file");
-  if (o.clump.empty()) throw Error("--clump", "give the clump file of the bodies' shape");
-  const ShapeGeometry shape = read_clump_file(o.clump);
-  Packing packing = read_body_states_file(o.states, shape);
+  if (o.states.empty()) throw Error("packing", "give the snapshot, checkpoint or body states file");
+  const StateInput input = read_state_input(o.states, {o.clump, o.s});
+  Packing packing = packing_of(input);
+  if (o.colour_by == "contacts") {
+    if (!o.scalar.empty()) throw Error("--scalar", "--colour-by contacts counts the contacts itself");
+    const std::vector<int> counts = contact_counts(input);
+    for (std::size_t k = 0; k < packing.bodies.size(); ++k) packing.bodies[k].scalar = counts[k];
+    packing.scalar_name = "contacts";
+  }
   if (!o.scalar.empty()) read_body_scalars(o.scalar, packing, o.scalar_name);
   if (!o.species.empty()) read_body_species(o.species, packing);
   PackingStyle style;
@@ -385,6 +448,7 @@ int run_packing(const PackingOptions& o, const CommonOptions& common) {
                                               {"orientation", ColourBy::orientation},
                                               {"species", ColourBy::species},
                                               {"scalar", ColourBy::scalar},
+                                              {"contacts", ColourBy::contacts},
                                               {"uniform", ColourBy::uniform}};
   style.colour_by = by.at(o.colour_by);
   style.orientation_axis = Vec3::Unit(axis_index(o.axis, "--axis"));
@@ -414,16 +478,160 @@ int run_packing(const PackingOptions& o, const CommonOptions& common) {
     if (style.colour_by == ColourBy::species) draw_species_legend(image, f.scene.species, text);
     if (style.colour_by == ColourBy::scalar)
       draw_colour_bar(image, f.scene.scalar_range->first, f.scene.scalar_range->second, text);
+    if (style.colour_by == ColourBy::contacts)
+      draw_count_legend(image, static_cast<int>(f.scene.scalar_range->first),
+                        static_cast<int>(f.scene.scalar_range->second), text);
   });
 }
 
+/// The camera of a local structure (structure.hpp): the image's horizontal axis h along the
+/// structure (a pair's contact normal, a chain's outer branch), the view perpendicular to h so
+/// that every contact plane is seen edge-on, turned by 25 degrees about h to show the bodies'
+/// faces in relief. The base view direction a (perpendicular to h) is, for an edge-face pair,
+/// along the edge (the edge's profile shows, not its length); for a face-face pair along a
+/// face axis of the first body; for a bent chain the normal of the plane of the three centres
+/// (both contacts edge-on); for a straight chain a face axis of the middle body.
+std::pair<Vec3, Vec3> structure_view(const StructureChoice& c, const SystemState& state,
+                                     double face_angle) {
+  auto axis_most_perpendicular = [&](int body, const Vec3& h) {
+    const Mat3 r = state.bodies.orientation[body].toRotationMatrix();
+    int best = 0;
+    for (int k = 1; k < 3; ++k)
+      if (std::abs(r.col(k).dot(h)) < std::abs(r.col(best).dot(h))) best = k;
+    return Vec3((r.col(best) - r.col(best).dot(h) * h).normalized());
+  };
+  Vec3 h, a;
+  if (c.bodies.size() == 2) {
+    h = c.normals[0].normalized();
+    int body = c.bodies[0];
+    if (c.kind == StructureKind::edge_face) {
+      // The edge body: its side of the contact is the one classified `edge`.
+      const TopologyThresholds t{face_angle};
+      const Vec3 u_i = state.bodies.orientation[c.bodies[0]].conjugate() * (-h);
+      if (classify_side(u_i, t) == SurfaceElement::face) body = c.bodies[1];
+    }
+    a = axis_most_perpendicular(body, h);
+  } else {
+    h = (c.positions[2] - c.positions[0]).normalized();
+    const Vec3 p = (c.positions[0] - c.positions[1]).cross(c.positions[2] - c.positions[1]);
+    const double scale = (c.positions[0] - c.positions[1]).norm() * (c.positions[2] - c.positions[1]).norm();
+    a = p.norm() > 0.2 * scale ? Vec3(p.normalized()) : axis_most_perpendicular(c.bodies[1], h);
+  }
+  if (a.z() < 0) a = -a;  // a fixed side, from above where the choice is free
+  const double turn = 25.0 * std::numbers::pi / 180.0;
+  const Vec3 to_eye = std::cos(turn) * a + std::sin(turn) * h.cross(a);
+  Vec3 up = to_eye.cross(h).normalized();
+  if (up.z() < 0) up = -up;
+  return {to_eye, up};
+}
+
+int run_structure(const StructureOptions& o, CommonOptions common) {
+  if (o.input.empty()) throw Error("structure", "give the snapshot, checkpoint or body states file");
+  if (o.kind.empty()) throw Error("--kind", "give face-face, edge-face or face-face-face");
+  const StructureKind kind = structure_kind(o.kind);
+  const StateInput input = read_state_input(o.input, {o.clump, o.s});
+  SystemState state = input.state;
+  state.contact_history.clear();
+  state.forces_current = false;
+  const Simulation sim(std::move(state), SimulationSettings{});
+  const BodyContacts contacts = group_body_contacts(sim.contacts());
+  const ContactTopology topology = contact_topology(sim.state(), contacts, {o.face_angle});
+  const StructureChoice choice = find_structure(sim.state(), contacts, topology, kind);
+
+  Frame f;
+  f.shapes = input.shapes;
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& p : choice.positions) centre += p / double(choice.positions.size());
+  const Bodies& bodies = sim.state().bodies;
+  for (std::size_t k = 0; k < choice.bodies.size(); ++k) {
+    PlacedBody b;
+    b.shape = bodies.shape[choice.bodies[k]];
+    b.position = choice.positions[k] - centre;
+    b.orientation = bodies.orientation[choice.bodies[k]];
+    b.colour = species_colour(static_cast<int>(k));
+    f.scene.bodies.push_back(b);
+  }
+  // Framed by the clump spheres themselves, not the bodies' bounding spheres: a cube's bounding
+  // sphere leaves a wide empty border around a pair.
+  for (const PlacedBody& b : f.scene.bodies) {
+    const Mat3 r = b.orientation.toRotationMatrix();
+    for (const Sphere& sp : f.shapes[b.shape].spheres) f.bounds.push_back({b.position + r * sp.centre, sp.radius});
+  }
+  if (common.eye.empty()) {
+    const auto [to_eye, up] = structure_view(choice, sim.state(), o.face_angle);
+    const Vec3 eye = (common.target.empty() ? Vec3::Zero() : vec_option(common.target)) + 20.0 * to_eye;
+    common.eye = {eye.x(), eye.y(), eye.z()};
+    if (common.up.empty()) common.up = {up.x(), up.y(), up.z()};
+  }
+  const Vec3 view_back =
+      (vec_option(common.eye) - (common.target.empty() ? Vec3::Zero() : vec_option(common.target))).normalized();
+  if (o.neighbours == "faded") {
+    // Every other body touching the structure, placed by the minimum image next to it; those
+    // whose centre lies in front of the structure's centre (towards the eye) are left out, so
+    // that no veil lies over the structure itself.
+    std::set<int> in_structure(choice.bodies.begin(), choice.bodies.end()), shown;
+    for (const BodyContact& c : contacts.pairs)
+      for (const auto& [mine, other] : {std::pair{c.body_i, c.body_j}, std::pair{c.body_j, c.body_i}}) {
+        if (!in_structure.count(mine) || in_structure.count(other) || !shown.insert(other).second) continue;
+        const std::size_t at = static_cast<std::size_t>(
+            std::find(choice.bodies.begin(), choice.bodies.end(), mine) - choice.bodies.begin());
+        Vec3 d = bodies.position[other] - bodies.position[mine];
+        for (int a = 0; a < 3; ++a)
+          if (sim.state().box.periodic[a])
+            d[a] -= sim.state().box.length[a] * std::round(d[a] / sim.state().box.length[a]);
+        PlacedBody b;
+        b.shape = bodies.shape[other];
+        b.position = choice.positions[at] + d - centre;
+        b.orientation = bodies.orientation[other];
+        b.colour = Rgb{0.78f, 0.80f, 0.83f};
+        b.faded = true;
+        if (b.position.dot(view_back) > 0) continue;
+        f.scene.bodies.push_back(b);
+        f.depth_bounds.push_back({b.position, clump_bounding_radius(f.shapes[b.shape])});
+      }
+  }
+  f.draw.draw_as = o.draw == "superballs" ? DrawAs::superballs : DrawAs::spheres;
+  f.draw.ideal_surface = o.surface;
+  f.draw.faded_alpha = o.faded_alpha;
+  if (o.neighbours == "faded" && !o.surface) common.surface_grid = 0;  // plain ghosts
+  f.ao_radius = 0.35;
+
+  nlohmann::json report = choice;
+  std::vector<std::int64_t> ids;
+  for (int b : choice.bodies) ids.push_back(bodies.id[b]);
+  report["body_ids"] = ids;
+  report["input"] = o.input;
+  report["shapes_from"] = input.shapes_source;
+  report["topology"] = topology;
+  report["body_contacts"] = contacts.pairs.size();
+  const std::string report_file =
+      o.report.empty() ? std::filesystem::path(common.output).replace_extension(".json").string() : o.report;
+  {
+    const std::string partial = report_file + ".partial";
+    std::ofstream out(partial);
+    out << report.dump(2) << "\n";
+    if (!out) throw Error(report_file, "cannot write the report");
+    out.close();
+    std::filesystem::rename(partial, report_file);
+  }
+  if (!common.quiet)
+    std::cerr << fmt::format(
+        "superdem-render: {} of bodies {}: d = {:.4f} a (class peak {:.3f} a, g(r) peak {:.3f} a), "
+        "disorientation {:.2f} deg (class median {:.2f}), {} candidates, score {:.3f}\n",
+        to_string(kind), fmt::join(ids, ", "), choice.separation, choice.peak_r, choice.g_peak_r,
+        choice.disorientation_deg, choice.median_disorientation_deg, choice.candidates, choice.score);
+  return render_frame(f, common, [](Image&, const Camera&) {});
+}
+
 /// Builds the command line; `options` receives the values.
-std::unique_ptr<CLI::App> make_app(Options& options, CLI::App*& clump, CLI::App*& packing) {
+std::unique_ptr<CLI::App> make_app(Options& options, CLI::App*& clump, CLI::App*& packing,
+                                   CLI::App*& structure) {
   auto app = std::make_unique<CLI::App>(
-      "superdem-render: headless images of clumps and packings (OSMesa)");
+      "superdem-render: headless images of clumps, packings and local structures (OSMesa)");
   app->require_subcommand(1);
   clump = add_clump_command(*app, options.clump, options.common);
   packing = add_packing_command(*app, options.packing, options.common);
+  structure = add_structure_command(*app, options.structure, options.common);
   return app;
 }
 
@@ -433,11 +641,11 @@ int run_render_command(int argc, const char* const* argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   std::reverse(args.begin(), args.end());  // CLI11 takes a reversed vector
   Options options;
-  CLI::App *clump = nullptr, *packing = nullptr;
-  auto app = make_app(options, clump, packing);
+  CLI::App *clump = nullptr, *packing = nullptr, *structure = nullptr;
+  auto app = make_app(options, clump, packing, structure);
   try {
     app->parse(args);
-    CLI::App* sub = clump->parsed() ? clump : packing;
+    CLI::App* sub = clump->parsed() ? clump : packing->parsed() ? packing : structure;
     if (!options.common.scene.empty()) {
       // Parse again with the scene file's values for what the command line left unset.
       std::vector<std::string> full(argv + 1, argv + argc);
@@ -445,7 +653,7 @@ int run_render_command(int argc, const char* const* argv) {
       full.insert(full.end(), extra.begin(), extra.end());
       std::reverse(full.begin(), full.end());
       options = Options{};
-      app = make_app(options, clump, packing);
+      app = make_app(options, clump, packing, structure);
       app->parse(full);
     }
   } catch (const CLI::CallForHelp& e) {
@@ -462,7 +670,8 @@ int run_render_command(int argc, const char* const* argv) {
   try {
     if (options.common.output.empty()) throw Error("--output", "give the PNG file to write");
     if (clump->parsed()) return run_clump(options.clump, options.common);
-    return run_packing(options.packing, options.common);
+    if (packing->parsed()) return run_packing(options.packing, options.common);
+    return run_structure(options.structure, options.common);
   } catch (const Error& e) {
     std::cerr << "superdem-render: " << e.what() << "\n";
     return 2;

@@ -72,6 +72,11 @@ Rgb sequential_colour(double t) {
   return mix(viridis[i], viridis[i + 1], x - i);
 }
 
+Rgb count_colour(double t) {
+  if (!std::isfinite(t)) t = 0;
+  return sequential_colour(0.2 + 0.8 * std::clamp(t, 0.0, 1.0));
+}
+
 Rgb ipf_colour(const Vec3& body_direction) {
   // Reduce by the cube group: sign flips and permutations take any direction to the standard
   // triangle 0 <= x <= y <= z.

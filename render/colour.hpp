@@ -28,6 +28,10 @@ Rgb species_colour(int species);
 /// Viridis, t in [0, 1] (clamped).
 Rgb sequential_colour(double t);
 
+/// Viridis without its darkest fifth (t = 0 is viridis at 0.2): for integer counts drawn on
+/// bodies, whose shading must stay readable at the bottom of the range.
+Rgb count_colour(double t);
+
 /// Inverse pole figure colouring (as in EBSD maps of cubic crystals): the body-frame direction
 /// of `world_axis`, reduced by the cube symmetry to the standard triangle [001]-[101]-[111],
 /// coloured red at [001] (a face towards the axis), green at [101] (an edge), blue at [111]

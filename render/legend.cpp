@@ -135,6 +135,23 @@ void draw_species_legend(Image& image, const std::vector<int>& species, const Rg
   }
 }
 
+void draw_count_legend(Image& image, int lo, int hi, const Rgb& text) {
+  const int scale = label_scale(image);
+  const int count = hi - lo + 1;
+  // Swatches shrink to fit a long range into 60% of the height.
+  const int box = std::max(3 * scale, std::min(9 * scale, image.height * 6 / 10 / count - 2 * scale));
+  const int step = box + 2 * scale, margin = image.height / 30;
+  const int label_w = text_width(std::to_string(std::max(std::abs(lo), std::abs(hi))) + (lo < 0 ? "-" : ""), scale);
+  const int x0 = image.width - margin - label_w - 3 * scale - box;
+  int y = image.height - margin - count * step;
+  for (int k = hi; k >= lo; --k) {
+    fill_rect(image, x0, y, x0 + box, y + box, count_colour(double(k - lo) / std::max(1, hi - lo)));
+    frame_rect(image, x0, y, x0 + box, y + box, std::max(1, scale / 2), text);
+    draw_text(image, x0 + box + 3 * scale, y + (box - 7 * scale) / 2, std::to_string(k), scale, text);
+    y += step;
+  }
+}
+
 void draw_orientation_legend(Image& image, const Rgb& text) {
   // The standard triangle in a gnomonic projection from the z axis: [001] at the origin, [101]
   // on the x axis at 1, [111] at (1, 1); each point is coloured by ipf_colour of its direction.

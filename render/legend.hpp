@@ -23,6 +23,10 @@ void draw_colour_bar(Image& image, double lo, double hi, const Rgb& text);
 /// Swatches with their species numbers, top to bottom at the right edge.
 void draw_species_legend(Image& image, const std::vector<int>& species, const Rgb& text);
 
+/// Swatches of the integers lo..hi in their count_colour steps (as ColourBy::contacts colours them),
+/// the highest on top, at the bottom right edge.
+void draw_count_legend(Image& image, int lo, int hi, const Rgb& text);
+
 /// The inverse-pole-figure triangle [001]-[101]-[111] in its colours, bottom right.
 void draw_orientation_legend(Image& image, const Rgb& text);
 

@@ -55,13 +55,14 @@ PlacedScene place_packing(const Packing& packing, const PackingStyle& style) {
     }
     scene.clip = box;
   }
-  if (style.colour_by == ColourBy::scalar) {
+  if (style.colour_by == ColourBy::scalar || style.colour_by == ColourBy::contacts) {
     double lo = INFINITY, hi = -INFINITY;
     for (const BodyPose& b : packing.bodies)
       if (b.scalar) lo = std::min(lo, *b.scalar), hi = std::max(hi, *b.scalar);
     if (!(hi >= lo))
       throw Error("", "colouring by a scalar, but no body has one (give --scalar FILE)");
     if (style.scalar_range) std::tie(lo, hi) = *style.scalar_range;
+    if (style.colour_by == ColourBy::contacts) lo = std::floor(lo), hi = std::ceil(hi);
     if (hi <= lo) hi = lo + 1;  // a constant field: every body takes the bottom colour
     scene.scalar_range = {lo, hi};
   }
@@ -93,6 +94,13 @@ PlacedScene place_packing(const Packing& packing, const PackingStyle& style) {
       case ColourBy::uniform:
         placed.colour = style.uniform_colour;
         break;
+      case ColourBy::contacts: {
+        // Integers outside the range take its end colours.
+        const auto [lo, hi] = *scene.scalar_range;
+        placed.colour = b.scalar ? count_colour((std::round(*b.scalar) - lo) / (hi - lo))
+                                 : Rgb{0.6f, 0.6f, 0.6f};
+        break;
+      }
       case ColourBy::scalar: {
         const auto [lo, hi] = *scene.scalar_range;
         placed.colour =
@@ -170,6 +178,13 @@ DrawList make_draw_list(const PlacedScene& scene, const std::vector<ShapeGeometr
     const PlacedBody& b = scene.bodies[n];
     const Vec3 p = b.position;
     const Quat& q = b.orientation;
+    if (b.faded) {
+      batch_for(b.shape, true)
+          .instances.push_back({{float(p.x()), float(p.y()), float(p.z()), 1.0f},
+                                {float(q.w()), float(q.x()), float(q.y()), float(q.z())},
+                                bytes(b.colour, options.faded_alpha)});
+      continue;
+    }
     if (options.draw_as == DrawAs::superballs) {
       batch_for(b.shape, false)
           .instances.push_back({{float(p.x()), float(p.y()), float(p.z()), 1.0f},

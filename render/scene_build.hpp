@@ -16,7 +16,9 @@
 
 namespace superdem::render {
 
-enum class ColourBy { body, orientation, species, scalar, uniform };
+/// `contacts` colours an integer per body (the contact count, in BodyPose::scalar) with one
+/// count_colour step per integer of the range and a legend of swatches.
+enum class ColourBy { body, orientation, species, scalar, contacts, uniform };
 enum class DrawAs { spheres, superballs };
 
 /// One body as it will appear: its shape, pose and colour.
@@ -25,6 +27,8 @@ struct PlacedBody {
   Vec3 position = Vec3::Zero();
   Quat orientation = Quat::Identity();
   Rgb colour;
+  /// Drawn only as its ideal superball, translucent (context around a local structure).
+  bool faded = false;
 };
 
 struct PlacedScene {
@@ -62,6 +66,7 @@ struct DrawOptions {
   bool ideal_surface = false;  ///< also draw each body's ideal superball, translucent
   Rgb surface_colour{0.87f, 0.91f, 0.95f};
   double surface_alpha = 0.22;
+  double faded_alpha = 0.18;  ///< opacity of faded bodies facing the camera
 };
 
 /// Throws superdem::Error naming the shape's file if a superball is asked for a shape whose
