@@ -83,3 +83,18 @@ foreach(src ${SUPERDEM_PERF_SOURCES})
   add_executable(${stem} ${src})
   target_link_libraries(${stem} PRIVATE superdem_lib)
 endforeach()
+
+# MPI tests (label mpi): one GoogleTest binary with its own main (MPI around the tests), run by
+# mpirun on 1, 2 and 4 ranks, oversubscribed (CI machines have 2 cores).
+file(GLOB SUPERDEM_MPI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/mpi/*.cpp)
+if(SUPERDEM_MPI_TEST_SOURCES)
+  add_executable(superdem_mpi_tests ${SUPERDEM_MPI_TEST_SOURCES})
+  target_link_libraries(superdem_mpi_tests PRIVATE superdem_lib GTest::gtest)
+  foreach(ranks 1 2 4)
+    add_test(NAME mpi_${ranks}_ranks
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe
+                     $<TARGET_FILE:superdem_mpi_tests>)
+    set_tests_properties(mpi_${ranks}_ranks PROPERTIES LABELS mpi TIMEOUT 120
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
+endif()

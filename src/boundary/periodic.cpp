@@ -2,8 +2,9 @@
 
 namespace superdem {
 
-void wrap_into_box(const Box& box, Bodies& bodies) {
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
+void wrap_into_box(const Box& box, Bodies& bodies, std::size_t count) {
+  const std::size_t n = count < bodies.size() ? count : bodies.size();
+  for (std::size_t b = 0; b < n; ++b) {
     Vec3& x = bodies.position[b];
     if (box.periodic[1]) {
       const double hi = box.lo.y() + box.length.y();

@@ -31,7 +31,8 @@ inline double y_image_shift(const Box& box, const Vec3& d) {
 }
 
 /// Wraps body centres back into the box; updates the image counters. With a tilt, a body that
-/// crosses y also gets the velocity jump of its new image (Lees-Edwards).
-void wrap_into_box(const Box& box, Bodies& bodies);
+/// crosses y also gets the velocity jump of its new image (Lees-Edwards). Every body, or the
+/// first `count` slots (the parallel engine's owned bodies).
+void wrap_into_box(const Box& box, Bodies& bodies, std::size_t count = static_cast<std::size_t>(-1));
 
 }  // namespace superdem

@@ -35,6 +35,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
                              std::int64_t evaluation, ForcePassOptions options, ForceScratch& scratch) {
   const bool observe = options.observe;
   const bool update = options.update_springs;
+  const std::vector<char>* owned = options.owned;
   Bodies& bodies = state.bodies;
   const Box& box = state.box;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
@@ -104,13 +105,14 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     bodies.force[bp.j] -= f;
     bodies.torque[bp.i] += g.lever_i.cross(f);
     bodies.torque[bp.j] -= g.lever_j.cross(f);
-    if (observe) {
+    const bool counted = !owned || (*owned)[bp.i];
+    if (observe && counted) {
       ++totals.sphere_contacts;
       if (p != last_pair) ++totals.body_contacts;
       totals.elastic_energy += 0.5 * params.kn * g.overlap * g.overlap + 0.5 * params.kt * spring.squaredNorm();
       totals.virial += branch[p] * f.transpose();
     }
-    if (options.records)
+    if (options.records && counted)
       options.records->push_back({bp.i, bp.j, frames.sphere_in_shape[list.sphere_a[c]], frames.sphere_in_shape[list.sphere_b[c]],
                                   g.normal, g.overlap, normal_force, f, branch[p], g.lever_i});
     last_pair = p;
@@ -120,6 +122,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   for (std::size_t w = 0; w < state.walls.size(); ++w) {
     const Wall& wall = state.walls[w];
     for (std::size_t body = 0; body < bodies.size(); ++body) {
+      if (owned && !(*owned)[body]) continue;
       const Shape& shape = state.shapes[bodies.shape[body]];
       const double height = (bodies.position[body] - wall.point).dot(wall.normal);
       if (height > shape.bounding_radius) continue;

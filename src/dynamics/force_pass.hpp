@@ -61,6 +61,11 @@ struct ForcePassOptions {
   bool update_springs = true;
   bool observe = false;
   std::vector<ContactRecord>* records = nullptr;  ///< filled with every touching contact when set
+  /// Per body slot, whether this pass owns the body (the parallel engine; null: every body).
+  /// Wall contacts are evaluated for owned bodies only; a sphere pair is counted in the totals
+  /// and records only when body i (the smaller id) is owned, so that summing the totals of all
+  /// ranks counts every contact once. Forces on bodies that are not owned are not meaningful.
+  const std::vector<char>* owned = nullptr;
 };
 
 /// Zeroes the bodies' forces and torques and accumulates all contact forces. `evaluation` tags

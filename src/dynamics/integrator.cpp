@@ -1,11 +1,14 @@
 #include "dynamics/integrator.hpp"
 
+#include <algorithm>
+
 #include "math/quaternion.hpp"
 
 namespace superdem {
 
-void kick(Bodies& bodies, const std::vector<Shape>& shapes, double h) {
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
+void kick(Bodies& bodies, const std::vector<Shape>& shapes, double h, std::size_t count) {
+  const std::size_t n = std::min(count, bodies.size());
+  for (std::size_t b = 0; b < n; ++b) {
     const double inverse_mass = 1.0 / shapes[bodies.shape[b]].mass();
     bodies.velocity[b] += (h * inverse_mass) * bodies.force[b];
     bodies.angular_momentum[b] += h * bodies.torque[b];
@@ -72,8 +75,9 @@ Quat rotate_free(const Shape& shape, const Quat& q, const Vec3& angular_momentum
   return out;
 }
 
-void drift(Bodies& bodies, const std::vector<Shape>& shapes, double dt, RotationScheme scheme) {
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
+void drift(Bodies& bodies, const std::vector<Shape>& shapes, double dt, RotationScheme scheme, std::size_t count) {
+  const std::size_t n = std::min(count, bodies.size());
+  for (std::size_t b = 0; b < n; ++b) {
     bodies.position[b] += dt * bodies.velocity[b];
     const Shape& shape = shapes[bodies.shape[b]];
     if (shape.orientation_free) continue;
@@ -81,9 +85,10 @@ void drift(Bodies& bodies, const std::vector<Shape>& shapes, double dt, Rotation
   }
 }
 
-KineticEnergy kinetic_energy(const Bodies& bodies, const std::vector<Shape>& shapes) {
+KineticEnergy kinetic_energy(const Bodies& bodies, const std::vector<Shape>& shapes, std::size_t count) {
   KineticEnergy e;
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
+  const std::size_t n = std::min(count, bodies.size());
+  for (std::size_t b = 0; b < n; ++b) {
     const Shape& shape = shapes[bodies.shape[b]];
     e.translational += 0.5 * shape.mass() * bodies.velocity[b].squaredNorm();
     const Vec3 pi = bodies.orientation[b].conjugate() * bodies.angular_momentum[b];

@@ -19,11 +19,15 @@ enum class RotationScheme {
   richardson,       ///< LAMMPS fix rigid's Richardson iteration (Kamberaj et al. 2005), for one-to-one comparisons
 };
 
-/// v += h F / M and L += h T for every body.
-void kick(Bodies& bodies, const std::vector<Shape>& shapes, double h);
+/// Every body, or the first `count` slots (the parallel engine keeps its owned bodies first).
+inline constexpr std::size_t all_bodies = static_cast<std::size_t>(-1);
 
-/// x += dt v and the orientation by the rotation scheme.
-void drift(Bodies& bodies, const std::vector<Shape>& shapes, double dt, RotationScheme scheme);
+/// v += h F / M and L += h T for every body (or the first `count`).
+void kick(Bodies& bodies, const std::vector<Shape>& shapes, double h, std::size_t count = all_bodies);
+
+/// x += dt v and the orientation by the rotation scheme (every body, or the first `count`).
+void drift(Bodies& bodies, const std::vector<Shape>& shapes, double dt, RotationScheme scheme,
+           std::size_t count = all_bodies);
 
 /// One free-rotor step of a single body (exposed for tests).
 Quat rotate_free(const Shape& shape, const Quat& q, const Vec3& angular_momentum, double dt,
@@ -35,6 +39,6 @@ struct KineticEnergy {
   double rotational = 0.0;
   double total() const { return translational + rotational; }
 };
-KineticEnergy kinetic_energy(const Bodies& bodies, const std::vector<Shape>& shapes);
+KineticEnergy kinetic_energy(const Bodies& bodies, const std::vector<Shape>& shapes, std::size_t count = all_bodies);
 
 }  // namespace superdem

@@ -38,36 +38,82 @@ struct Observation {
   Vec3 angular_momentum = Vec3::Zero();  ///< about the origin, from unwrapped positions
 };
 
-class Simulation {
+/// What the run command and the protocols need from an engine, serial (Simulation) or
+/// distributed (parallel/distributed_simulation.hpp), so that they are written once. In the
+/// distributed engine the members returning global values are collective: every rank calls
+/// them in the same order and gets the same bits. Between steps a driver may change the
+/// settings, the walls (identically on every rank), the box by scale_box, and the velocities and
+/// angular momenta of the owned bodies (mutable_local_bodies(), slots [0, owned_count())).
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  virtual void step(bool measure = false) = 0;
+  void run(std::int64_t n) {
+    for (std::int64_t k = 0; k < n; ++k) step(false);
+  }
+  virtual Observation observe() const = 0;                  ///< global
+  virtual std::vector<ContactRecord> contacts() const = 0;  ///< global, serial order; slots index snapshot()
+  virtual SystemState snapshot() const = 0;                 ///< global, bodies in id order
+  virtual void scale_box(const Vec3& factor) = 0;
+  virtual const SimulationSettings& settings() const = 0;
+  virtual SimulationSettings& mutable_settings() = 0;
+  virtual const ContactTotals& last_totals() const = 0;     ///< global, of the last step(true)
+  virtual std::int64_t step_count() const = 0;
+  virtual double time() const = 0;
+  virtual const Box& box() const = 0;
+  virtual const std::vector<Shape>& shapes() const = 0;
+  virtual std::vector<Wall>& mutable_walls() = 0;
+  virtual std::size_t global_body_count() const = 0;
+  virtual Bodies& mutable_local_bodies() = 0;
+  virtual std::size_t owned_count() const = 0;
+  /// Per-entry global sums over owned bodies' contributions (rank order), and the largest value.
+  virtual std::vector<double> sum_over_ranks(const std::vector<double>& local) const = 0;
+  virtual double max_over_ranks(double local) const = 0;
+  virtual std::int64_t list_builds() const = 0;       ///< this rank's
+  virtual std::size_t candidate_pairs() const = 0;    ///< this rank's
+};
+
+class Simulation : public Engine {
  public:
   Simulation(SystemState state, SimulationSettings settings);
 
   /// One velocity-Verlet step. With `measure`, the step's own force evaluation also fills
   /// last_totals() (contact counts, virial, elastic energy) at no extra pass.
-  void step(bool measure = false);
+  void step(bool measure = false) override;
   /// Runs n steps.
   void run(std::int64_t n) {
     for (std::int64_t k = 0; k < n; ++k) step();
   }
 
   /// Measures the current state (re-evaluates the contact totals without changing anything).
-  Observation observe() const;
+  Observation observe() const override;
   /// Every touching contact of the current state, with its forces (changes nothing).
-  std::vector<ContactRecord> contacts() const;
+  std::vector<ContactRecord> contacts() const override;
 
   const SystemState& state() const { return state_; }
   SystemState& mutable_state() { return state_; }
-  const SimulationSettings& settings() const { return settings_; }
-  SimulationSettings& mutable_settings() { return settings_; }
-  const ContactTotals& last_totals() const { return last_totals_; }
+  const SimulationSettings& settings() const override { return settings_; }
+  SimulationSettings& mutable_settings() override { return settings_; }
+  const ContactTotals& last_totals() const override { return last_totals_; }
+  // The Engine surface shared with DistributedSimulation (src/parallel/).
+  std::int64_t step_count() const override { return state_.step; }
+  double time() const override { return state_.time; }
+  const Box& box() const override { return state_.box; }
+  const std::vector<Shape>& shapes() const override { return state_.shapes; }
+  std::vector<Wall>& mutable_walls() override { return state_.walls; }
+  std::size_t global_body_count() const override { return state_.bodies.size(); }
+  Bodies& mutable_local_bodies() override { return state_.bodies; }
+  std::size_t owned_count() const override { return state_.bodies.size(); }
+  std::vector<double> sum_over_ranks(const std::vector<double>& local) const override { return local; }
+  double max_over_ranks(double local) const override { return local; }
 
   /// Deforms the box affinely by `factor` per axis about its centre, moving the body centres
   /// with it (LAMMPS fix deform remap x); velocities are left as they are.
-  void scale_box(const Vec3& factor);
+  void scale_box(const Vec3& factor) override;
   /// The state with the contact history in its canonical, id-keyed form (for checkpoints).
-  SystemState snapshot() const;
-  std::int64_t list_builds() const { return list_.builds(); }
-  std::size_t candidate_pairs() const { return list_.sphere_a.size(); }
+  SystemState snapshot() const override;
+  std::int64_t list_builds() const override { return list_.builds(); }
+  std::size_t candidate_pairs() const override { return list_.sphere_a.size(); }
   const ContactList& contact_list() const { return list_; }
   const SphereFrames& frames() const { return frames_; }
 

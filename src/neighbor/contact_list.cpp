@@ -39,7 +39,7 @@ double ContactList::required_reach(const SystemState& state) const {
   return 2.0 * largest + skin_;
 }
 
-void ContactList::build_body_pairs(const SystemState& state) {
+void ContactList::build_body_pairs(const SystemState& state, const std::vector<char>* owned) {
   const Bodies& bodies = state.bodies;
   const Box& box = state.box;
   const std::size_t n = bodies.size();
@@ -48,6 +48,8 @@ void ContactList::build_body_pairs(const SystemState& state) {
   const double reach = 2.0 * largest + skin_;
   body_pairs.clear();
   auto consider = [&](int i, int j) {
+    if (owned && !(*owned)[i] && !(*owned)[j]) return;  // a ghost pair: no owned body needs it
+    if (bodies.id[i] > bodies.id[j]) std::swap(i, j);    // i: the smaller id (see the header)
     const Shape& si = state.shapes[bodies.shape[i]];
     const Shape& sj = state.shapes[bodies.shape[j]];
     const double cut = si.bounding_radius + sj.bounding_radius + skin_;
@@ -62,65 +64,81 @@ void ContactList::build_body_pairs(const SystemState& state) {
   if (brute_force) {
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j) consider(static_cast<int>(i), static_cast<int>(j));
-    return;
-  }
-  auto cell_of = [&](const Vec3& x) {
-    Eigen::Vector3i c;
-    for (int a = 0; a < 3; ++a) {
-      const double f = (x(a) - box.lo(a)) / box.length(a);
-      c(a) = std::clamp(static_cast<int>(std::floor(f * cells(a))), 0, cells(a) - 1);
+  } else {
+    auto cell_of = [&](const Vec3& x) {
+      Eigen::Vector3i c;
+      for (int a = 0; a < 3; ++a) {
+        const double f = (x(a) - box.lo(a)) / box.length(a);
+        c(a) = std::clamp(static_cast<int>(std::floor(f * cells(a))), 0, cells(a) - 1);
+      }
+      return c;
+    };
+    const int cell_count = cells.prod();
+    std::vector<int> head(cell_count, -1), next(n, -1);
+    auto index = [&](const Eigen::Vector3i& c) { return (c.z() * cells.y() + c.y()) * cells.x() + c.x(); };
+    for (int b = static_cast<int>(n) - 1; b >= 0; --b) {
+      const int c = index(cell_of(bodies.position[b]));
+      next[b] = head[c];
+      head[c] = b;
     }
-    return c;
-  };
-  const int cell_count = cells.prod();
-  std::vector<int> head(cell_count, -1), next(n, -1);
-  auto index = [&](const Eigen::Vector3i& c) { return (c.z() * cells.y() + c.y()) * cells.x() + c.x(); };
-  for (int b = static_cast<int>(n) - 1; b >= 0; --b) {
-    const int c = index(cell_of(bodies.position[b]));
-    next[b] = head[c];
-    head[c] = b;
-  }
-  std::vector<int> neighbour_cells;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3i ci = cell_of(bodies.position[i]);
-    neighbour_cells.clear();
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -x_range; dx <= x_range; ++dx) {
-          Eigen::Vector3i c(ci.x() + dx, ci.y() + dy, ci.z() + dz);
-          bool outside = false;
-          for (int a = 0; a < 3; ++a) {
-            if (c(a) < 0 || c(a) >= cells(a)) {
-              if (!box.periodic[a]) outside = true;
-              c(a) = (c(a) % cells(a) + cells(a)) % cells(a);
+    std::vector<int> neighbour_cells;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3i ci = cell_of(bodies.position[i]);
+      neighbour_cells.clear();
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -x_range; dx <= x_range; ++dx) {
+            Eigen::Vector3i c(ci.x() + dx, ci.y() + dy, ci.z() + dz);
+            bool outside = false;
+            for (int a = 0; a < 3; ++a) {
+              if (c(a) < 0 || c(a) >= cells(a)) {
+                if (!box.periodic[a]) outside = true;
+                c(a) = (c(a) % cells(a) + cells(a)) % cells(a);
+              }
             }
+            if (!outside) neighbour_cells.push_back(index(c));
           }
-          if (!outside) neighbour_cells.push_back(index(c));
-        }
-    std::sort(neighbour_cells.begin(), neighbour_cells.end());
-    neighbour_cells.erase(std::unique(neighbour_cells.begin(), neighbour_cells.end()), neighbour_cells.end());
-    for (int c : neighbour_cells)
-      for (int j = head[c]; j >= 0; j = next[j])
-        if (j > static_cast<int>(i)) consider(static_cast<int>(i), j);
+      std::sort(neighbour_cells.begin(), neighbour_cells.end());
+      neighbour_cells.erase(std::unique(neighbour_cells.begin(), neighbour_cells.end()), neighbour_cells.end());
+      for (int c : neighbour_cells)
+        for (int j = head[c]; j >= 0; j = next[j])
+          if (j > static_cast<int>(i)) consider(static_cast<int>(i), j);
+    }
   }
-  std::sort(body_pairs.begin(), body_pairs.end(),
-            [](const BodyPair& a, const BodyPair& b) { return std::tie(a.i, a.j) < std::tie(b.i, b.j); });
+  const std::vector<std::int64_t>& id = bodies.id;
+  std::sort(body_pairs.begin(), body_pairs.end(), [&](const BodyPair& a, const BodyPair& b) {
+    return std::tie(id[a.i], id[a.j]) < std::tie(id[b.i], id[b.j]);
+  });
 }
 
 void ContactList::build(const SystemState& state, const SphereFrames& frames, std::int64_t previous_evaluation) {
-  const Bodies& bodies = state.bodies;
   // Springs of the pairs touching now, by identity, to carry over.
-  std::vector<std::pair<SpringKey, std::pair<Vec3, std::int64_t>>> carried;
-  for (std::size_t c = 0; c < sphere_a.size(); ++c) {
-    if (last_touch[c] != previous_evaluation) continue;
-    const BodyPair& bp = body_pairs[pair_of[c]];
-    carried.push_back({{bodies.id[bp.i], bodies.id[bp.j], frames.sphere_in_shape[sphere_a[c]],
-                        frames.sphere_in_shape[sphere_b[c]]},
-                       {spring[c], last_touch[c]}});
-  }
-  std::sort(carried.begin(), carried.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  build(state, frames, touching_springs(state, frames, previous_evaluation), previous_evaluation, nullptr);
+}
 
-  build_body_pairs(state);
+void ContactList::build(const SystemState& state, const SphereFrames& frames, std::vector<ContactSpring> springs,
+                        std::int64_t carried_touch, const std::vector<char>* owned) {
+  const Bodies& bodies = state.bodies;
+  std::vector<std::pair<SpringKey, Vec3>> carried;
+  carried.reserve(springs.size());
+  for (const ContactSpring& c : springs) carried.push_back({{c.body_i, c.body_j, c.sphere_i, c.sphere_j}, c.spring});
+  std::sort(carried.begin(), carried.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  carried.erase(std::unique(carried.begin(), carried.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+                carried.end());
+  // The carried springs this list must take: those of pairs with a body in scope.
+  std::size_t wanted = carried.size();
+  if (owned) {
+    std::vector<std::int64_t> owned_ids;
+    for (std::size_t b = 0; b < bodies.size(); ++b)
+      if ((*owned)[b]) owned_ids.push_back(bodies.id[b]);
+    std::sort(owned_ids.begin(), owned_ids.end());
+    auto is_owned = [&](std::int64_t id) { return std::binary_search(owned_ids.begin(), owned_ids.end(), id); };
+    wanted = static_cast<std::size_t>(std::count_if(carried.begin(), carried.end(), [&](const auto& e) {
+      return is_owned(e.first.body_i) || is_owned(e.first.body_j);
+    }));
+  }
+
+  build_body_pairs(state, owned);
   sphere_a.clear();
   sphere_b.clear();
   pair_of.clear();
@@ -162,8 +180,8 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
   }
   spring.assign(sphere_a.size(), Vec3::Zero());
   last_touch.assign(sphere_a.size(), -1);
-  // The new list is sorted by (pair, a, b) and pairs by slot; with slots in id order (serial)
-  // that is the key order, but a search keeps this correct for any slot order.
+  // The new list is sorted by (pair, a, b) and pairs by id, which is the key order; a search
+  // keeps this independent of it.
   std::size_t restored = 0;
   if (!carried.empty()) {
     for (std::size_t c = 0; c < sphere_a.size() && restored < carried.size(); ++c) {
@@ -173,13 +191,13 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
       auto it = std::lower_bound(carried.begin(), carried.end(), key,
                                  [](const auto& e, const SpringKey& k) { return e.first < k; });
       if (it != carried.end() && it->first == key) {
-        spring[c] = it->second.first;
-        last_touch[c] = it->second.second;
+        spring[c] = it->second;
+        last_touch[c] = carried_touch;
         ++restored;
       }
     }
   }
-  if (restored != carried.size())
+  if (restored != wanted)
     throw Error("contact list", "a touching pair was lost in a rebuild: the skin criterion failed");
 
   built_unwrapped_.resize(bodies.size());

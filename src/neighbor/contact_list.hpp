@@ -10,9 +10,15 @@
 /// needs_rebuild() is honoured: it fires when twice the largest displacement of any sphere
 /// since the build, plus the change of the box lengths and tilt, exceeds the skin.
 ///
-/// Order: body pairs are sorted by (slot_i, slot_j), slot_i < slot_j, and candidates by
-/// (body pair, sphere a, sphere b). Forces are accumulated in that order, and non-touching
-/// candidates contribute nothing, so the forces do not depend on when the list was rebuilt.
+/// Order: in a body pair, i is the body with the smaller global id; body pairs are sorted by
+/// (id_i, id_j) and candidates by (body pair, sphere a, sphere b). Forces are accumulated in
+/// that order, and non-touching candidates contribute nothing, so the forces do not depend on
+/// when the list was rebuilt, nor on the order of the bodies in memory: a rank of the parallel
+/// engine (src/parallel/) that holds a body and all its neighbours sums its force in exactly the
+/// serial order. (In the serial engine slots are in id order, so this is also slot order.)
+///
+/// Scope: a build may be restricted to the pairs with at least one body in an `owned` mask (per
+/// slot); the other bodies are ghosts, present only as partners (src/parallel/).
 #include <cstdint>
 #include <vector>
 
@@ -22,7 +28,7 @@
 namespace superdem {
 
 struct BodyPair {
-  int i, j;          ///< body slots, i < j
+  int i, j;          ///< body slots, id[i] < id[j]
   double m_eff;      ///< effective mass of the two bodies
 };
 
@@ -35,6 +41,12 @@ class ContactList {
   /// Rebuilds both levels from the current state; carries the tangential springs of the
   /// candidates that touched at the force evaluation `previous_evaluation` over to the new list.
   void build(const SystemState& state, const SphereFrames& frames, std::int64_t previous_evaluation);
+  /// Rebuilds both levels over the pairs with at least one body in `owned` (every pair when
+  /// null) and installs `carried` (touching springs keyed by ids, any order) as having touched
+  /// at `carried_touch`. Every carried spring of a pair in scope must find its candidate (else
+  /// the skin criterion failed: an error); springs of pairs out of scope are dropped.
+  void build(const SystemState& state, const SphereFrames& frames, std::vector<ContactSpring> carried,
+             std::int64_t carried_touch, const std::vector<char>* owned);
 
   bool needs_rebuild(const SystemState& state) const;
 
@@ -59,7 +71,7 @@ class ContactList {
                        const std::vector<ContactSpring>& springs, std::int64_t step);
 
  private:
-  void build_body_pairs(const SystemState& state);
+  void build_body_pairs(const SystemState& state, const std::vector<char>* owned);
   double skin_;
   std::int64_t builds_ = 0;
   std::vector<Vec3> built_unwrapped_;

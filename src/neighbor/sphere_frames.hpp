@@ -23,7 +23,14 @@ struct SphereFrames {
   /// Rebuilds the index arrays when the bodies or their shapes change.
   void layout(const SystemState& state);
   /// Recomputes offsets and angular velocities from the current poses.
-  void update(const SystemState& state);
+  void update(const SystemState& state) { update(state, 0, state.bodies.size()); }
+  /// The same for body slots [begin, end) only (the parallel engine overlaps the owned bodies'
+  /// update with the ghost refresh).
+  void update(const SystemState& state, std::size_t begin, std::size_t end);
+  /// The same for bodies [begin, end), but only the listed contact spheres (sorted global
+  /// indices) get their offsets: a ghost body needs only the spheres its rank's list refers to.
+  /// The arithmetic is update()'s, so the listed offsets are the same bits.
+  void update_listed(const SystemState& state, std::size_t begin, std::size_t end, const std::vector<int>& spheres);
 };
 
 

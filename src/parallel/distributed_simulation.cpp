@@ -1,0 +1,750 @@
+#include "parallel/distributed_simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <fmt/format.h>
+#include <numeric>
+#include <tuple>
+
+#include "boundary/periodic.hpp"
+#include "io/error.hpp"
+#include "math/quaternion.hpp"
+
+namespace superdem {
+
+namespace {
+
+// Message tags (exchange() also uses tag + 1 for sizes).
+constexpr int tag_ghosts = 10, tag_refresh = 20, tag_migration = 30;
+
+/// Doubles per ghost refresh: position (3), orientation (4), velocity (3), angular momentum (3).
+constexpr std::size_t refresh_doubles = 13;
+
+void check_mpi(int code, const char* what) {
+  if (code != MPI_SUCCESS) throw Error("MPI", std::string(what) + " failed");
+}
+
+void truncate(Bodies& b, std::size_t n) {
+  b.id.resize(n);
+  b.shape.resize(n);
+  b.position.resize(n);
+  b.image.resize(n);
+  b.orientation.resize(n);
+  b.velocity.resize(n);
+  b.angular_momentum.resize(n);
+  b.force.resize(n);
+  b.torque.resize(n);
+}
+
+void copy_body(const Bodies& from, std::size_t k, Bodies& to) {
+  to.add(from.id[k], from.shape[k], from.position[k], from.orientation[k], from.velocity[k],
+         from.angular_momentum[k]);
+  to.image.back() = from.image[k];
+  to.force.back() = from.force[k];
+  to.torque.back() = from.torque[k];
+}
+
+void pack_body(Packer& p, const Bodies& b, std::size_t k) {
+  p.put(b.id[k]);
+  p.put(b.shape[k]);
+  p.put(b.position[k]);
+  p.put(b.image[k]);
+  p.put(b.orientation[k]);
+  p.put(b.velocity[k]);
+  p.put(b.angular_momentum[k]);
+  p.put(b.force[k]);
+  p.put(b.torque[k]);
+}
+
+void unpack_body(Unpacker& u, Bodies& b) {
+  const auto id = u.get<std::int64_t>();
+  const int shape = u.get<int>();
+  const Vec3 x = u.get_vec();
+  const Eigen::Vector3i image = u.get_image();
+  const Quat q = u.get_quat();
+  const Vec3 v = u.get_vec(), l = u.get_vec(), f = u.get_vec(), t = u.get_vec();
+  b.add(id, shape, x, q, v, l);
+  b.image.back() = image;
+  b.force.back() = f;
+  b.torque.back() = t;
+}
+
+void pack_spring(Packer& p, const ContactSpring& s) {
+  p.put(s.body_i);
+  p.put(s.body_j);
+  p.put(s.sphere_i);
+  p.put(s.sphere_j);
+  p.put(s.spring);
+}
+
+ContactSpring unpack_spring(Unpacker& u) {
+  ContactSpring s;
+  s.body_i = u.get<std::int64_t>();
+  s.body_j = u.get<std::int64_t>();
+  s.sphere_i = u.get<std::int32_t>();
+  s.sphere_j = u.get<std::int32_t>();
+  s.spring = u.get_vec();
+  return s;
+}
+
+auto spring_key(const ContactSpring& s) { return std::tie(s.body_i, s.body_j, s.sphere_i, s.sphere_j); }
+
+/// Every rank's buffer, in rank order, on every rank.
+std::vector<Buffer> all_gather(MPI_Comm comm, const Buffer& mine, CommCounters& counters) {
+  const double start = MPI_Wtime();
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  const int count = static_cast<int>(mine.size());
+  std::vector<int> counts(size), offsets(size + 1, 0);
+  check_mpi(MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm), "MPI_Allgather");
+  for (int r = 0; r < size; ++r) offsets[r + 1] = offsets[r] + counts[r];
+  Buffer all(offsets[size]);
+  check_mpi(MPI_Allgatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE, comm),
+            "MPI_Allgatherv");
+  std::vector<Buffer> out(size);
+  for (int r = 0; r < size; ++r) out[r].assign(all.begin() + offsets[r], all.begin() + offsets[r + 1]);
+  ++counters.calls;
+  ++counters.messages;
+  counters.bytes += count;
+  counters.seconds += MPI_Wtime() - start;
+  return out;
+}
+
+/// Sums fixed-length vectors of doubles over the ranks in rank order (deterministic, the same
+/// bits on every rank; on one rank the values themselves).
+std::vector<double> sum_in_rank_order(MPI_Comm comm, const std::vector<double>& mine, CommCounters& counters) {
+  const double start = MPI_Wtime();
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  const int n = static_cast<int>(mine.size());
+  std::vector<double> all(static_cast<std::size_t>(n) * size);
+  check_mpi(MPI_Allgather(mine.data(), n, MPI_DOUBLE, all.data(), n, MPI_DOUBLE, comm), "MPI_Allgather");
+  std::vector<double> total(all.begin(), all.begin() + n);
+  for (int r = 1; r < size; ++r)
+    for (int k = 0; k < n; ++k) total[k] += all[static_cast<std::size_t>(r) * n + k];
+  ++counters.calls;
+  ++counters.messages;
+  counters.bytes += n * static_cast<std::int64_t>(sizeof(double));
+  counters.seconds += MPI_Wtime() - start;
+  return total;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point& mark) {
+  const auto now = std::chrono::steady_clock::now();
+  const double s = std::chrono::duration<double>(now - mark).count();
+  mark = now;
+  return s;
+}
+
+Vec3 unwrapped(const Box& box, const Bodies& bodies, std::size_t b) {
+  const Eigen::Vector3i& n = bodies.image[b];
+  Vec3 x = bodies.position[b];
+  x.x() += n.x() * box.length.x() + n.y() * box.tilt_xy;
+  x.y() += n.y() * box.length.y();
+  x.z() += n.z() * box.length.z();
+  return x;
+}
+
+}  // namespace
+
+DistributedSimulation::DistributedSimulation(const SystemState& global, SimulationSettings settings, MPI_Comm comm,
+                                             std::array<int, 3> grid)
+    : comm_(comm), settings_(settings), list_(settings.skin) {
+  if (!(settings_.dt > 0.0)) throw Error("dt", "the time step must be positive");
+  if (!(settings_.skin > 0.0)) throw Error("skin", "the skin must be positive");
+  int rank = 0, size = 1;
+  check_mpi(MPI_Comm_rank(comm_, &rank), "MPI_Comm_rank");
+  check_mpi(MPI_Comm_size(comm_, &size), "MPI_Comm_size");
+  for (int s : global.bodies.shape)
+    largest_bounding_radius_ = std::max(largest_bounding_radius_, global.shapes[s].bounding_radius);
+  ghost_width_ = superdem::ghost_width(settings_.skin, largest_bounding_radius_);
+  global_bodies_ = global.bodies.size();
+
+  // Every check uses only the global state, the same on every rank: all ranks fail together.
+  state_.shapes = global.shapes;
+  state_.box = global.box;
+  state_.walls = global.walls;
+  state_.forces_current = global.forces_current;
+  state_.step = global.step;
+  state_.time = global.time;
+  state_.rng = global.rng;
+  check_box();
+  if (grid == std::array<int, 3>{0, 0, 0}) {
+    grid = choose_grid(state_.box, state_.walls, size, ghost_width_);
+  } else if (grid[0] * grid[1] * grid[2] != size) {
+    throw Error("--ranks", fmt::format("the rank grid {} x {} x {} does not match the {} ranks", grid[0], grid[1],
+                                       grid[2], size));
+  }
+  check_decomposition(grid, state_.box, state_.walls, ghost_width_);
+  decomposition_ = Decomposition(grid, rank);
+  neighbours_ = decomposition_.neighbours(state_.box);
+
+  // Owned bodies, in id order.
+  Bodies all = global.bodies;
+  wrap_into_box(state_.box, all);
+  std::vector<std::size_t> order(all.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return all.id[a] < all.id[b]; });
+  for (std::size_t k : order)
+    if (decomposition_.owner_of(state_.box, all.position[k]) == rank) copy_body(all, k, state_.bodies);
+  owned_ = state_.bodies.size();
+  const std::vector<std::int64_t> owned_ids(state_.bodies.id.begin(), state_.bodies.id.end());
+  auto is_owned = [&](std::int64_t id) { return std::binary_search(owned_ids.begin(), owned_ids.end(), id); };
+
+  std::vector<ContactSpring> carried;
+  if (state_.forces_current) {
+    for (const ContactSpring& s : global.contact_history)
+      if (is_owned(s.body_i) || is_owned(s.body_j)) carried.push_back(s);
+    for (const WallSpring& w : global.wall_history)
+      if (is_owned(w.body)) wall_contacts_.entries[{w.body, w.sphere, w.wall}] = {w.spring, state_.step};
+  }
+  select_ghosts();
+  frames_.layout(state_);
+  frames_.update(state_);
+  // A checkpoint: its springs touched at its last evaluation, `step` (as Simulation's restore).
+  list_.build(state_, frames_, std::move(carried), state_.step, &owned_mask_);
+  mark_built();
+  if (!state_.forces_current) {
+    // A fresh start: springs start empty and are not advanced by the set-up evaluation.
+    compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, settings_.dt, state_.step,
+                   {.update_springs = false, .observe = false, .owned = &owned_mask_}, scratch_);
+    add_body_forces();
+    state_.forces_current = true;
+  }
+}
+
+void DistributedSimulation::check_box() const {
+  // Minimum image must be the nearest image for every pair within reach (as Simulation).
+  const double reach = 2.0 * largest_bounding_radius_ + settings_.skin;
+  for (int a = 0; a < 3; ++a) {
+    if (state_.box.periodic[a] && state_.box.length(a) <= 2.0 * reach)
+      throw Error("box", fmt::format("periodic length {} along {} must exceed twice the contact reach {} "
+                                     "(two bounding radii + skin)",
+                                     state_.box.length(a), "xyz"[a], reach));
+  }
+}
+
+void DistributedSimulation::select_ghosts() {
+  truncate(state_.bodies, owned_);
+  const Bodies& bodies = state_.bodies;
+  const std::size_t n = neighbours_.size();
+  send_slots_.assign(n, {});
+  std::vector<Buffer> out(n);
+  // A small relative margin: a body owned by rounding a hair outside its sub-domain still sees
+  // every partner within r_i + r_j + skin (see decomposition.hpp).
+  const double width = ghost_width_ * (1.0 + 1e-9);
+  for (std::size_t b = 0; b < owned_; ++b)
+    for (std::size_t k = 0; k < n; ++k)
+      if (decomposition_.distance_to(state_.box, neighbours_[k], bodies.position[b]) <= width) {
+        send_slots_[k].push_back(static_cast<int>(b));
+        Packer p(out[k]);
+        p.put(bodies.id[b]);
+        p.put(bodies.shape[b]);
+        p.put(bodies.position[b]);
+        p.put(bodies.image[b]);
+        p.put(bodies.orientation[b]);
+        p.put(bodies.velocity[b]);
+        p.put(bodies.angular_momentum[b]);
+      }
+  const std::vector<Buffer> in = exchange(comm_, neighbours_, out, tag_ghosts, counters_.ghosts);
+  receive_first_.assign(n + 1, owned_);
+  for (std::size_t k = 0; k < n; ++k) {
+    receive_first_[k] = state_.bodies.size();
+    Unpacker u(in[k]);
+    while (!u.done()) {
+      const auto id = u.get<std::int64_t>();
+      const int shape = u.get<int>();
+      const Vec3 x = u.get_vec();
+      const Eigen::Vector3i image = u.get_image();
+      const Quat q = u.get_quat();
+      const Vec3 v = u.get_vec(), l = u.get_vec();
+      state_.bodies.add(id, shape, x, q, v, l);
+      state_.bodies.image.back() = image;
+    }
+  }
+  receive_first_[n] = state_.bodies.size();
+  owned_mask_.assign(state_.bodies.size(), 0);
+  std::fill(owned_mask_.begin(), owned_mask_.begin() + static_cast<std::ptrdiff_t>(owned_), 1);
+}
+
+void DistributedSimulation::pack_refresh(std::vector<Buffer>& out, std::vector<Buffer>& in) const {
+  const Bodies& bodies = state_.bodies;
+  const std::size_t n = neighbours_.size();
+  out.resize(n);
+  in.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    out[k].clear();
+    out[k].reserve(send_slots_[k].size() * refresh_doubles * sizeof(double));
+    Packer p(out[k]);
+    for (int b : send_slots_[k]) {
+      p.put(bodies.position[b]);
+      p.put(bodies.orientation[b]);
+      p.put(bodies.velocity[b]);
+      p.put(bodies.angular_momentum[b]);
+    }
+    in[k].resize((receive_first_[k + 1] - receive_first_[k]) * refresh_doubles * sizeof(double));
+  }
+}
+
+void DistributedSimulation::unpack_refresh(const std::vector<Buffer>& in, Bodies& target) const {
+  for (std::size_t k = 0; k < neighbours_.size(); ++k) {
+    Unpacker u(in[k]);
+    for (std::size_t b = receive_first_[k]; b < receive_first_[k + 1]; ++b) {
+      target.position[b] = u.get_vec();
+      target.orientation[b] = u.get_quat();
+      target.velocity[b] = u.get_vec();
+      target.angular_momentum[b] = u.get_vec();
+    }
+  }
+}
+
+void DistributedSimulation::refresh_ghosts(Bodies& target) const {
+  std::vector<Buffer> out, in;
+  pack_refresh(out, in);
+  exchange_sized(comm_, neighbours_, out, in, tag_refresh, counters_.refresh);
+  unpack_refresh(in, target);
+}
+
+void DistributedSimulation::migrate(std::vector<ContactSpring>& carried) {
+  Bodies& bodies = state_.bodies;
+  const int rank = decomposition_.rank();
+  const std::size_t n = neighbours_.size();
+  auto neighbour_index = [&](int r) {
+    const auto it = std::lower_bound(neighbours_.begin(), neighbours_.end(), r);
+    return it != neighbours_.end() && *it == r ? static_cast<int>(it - neighbours_.begin()) : -1;
+  };
+  // Destination per owned body: -1 stays, else a neighbour index.
+  std::vector<int> destination(owned_, -1);
+  int lost = 0;
+  for (std::size_t b = 0; b < owned_; ++b) {
+    const int owner = decomposition_.owner_of(state_.box, bodies.position[b]);
+    if (owner == rank) continue;
+    destination[b] = neighbour_index(owner);
+    if (destination[b] < 0) lost = 1;
+  }
+  int any_lost = 0;
+  check_mpi(MPI_Allreduce(&lost, &any_lost, 1, MPI_INT, MPI_MAX, comm_), "MPI_Allreduce");
+  if (any_lost)
+    throw Error("parallel", "a body moved past a whole sub-domain between two rebuilds (the ghost width invariant "
+                            "failed)");
+  // Owned ids are sorted: slot by binary search.
+  auto owned_slot = [&](std::int64_t id) -> int {
+    const auto end = bodies.id.begin() + static_cast<std::ptrdiff_t>(owned_);
+    const auto it = std::lower_bound(bodies.id.begin(), end, id);
+    return it != end && *it == id ? static_cast<int>(it - bodies.id.begin()) : -1;
+  };
+
+  std::vector<Buffer> bodies_out(n), springs_out(n), walls_out(n);
+  std::vector<std::int64_t> body_count(n, 0), spring_count(n, 0), wall_count(n, 0);
+  for (std::size_t b = 0; b < owned_; ++b) {
+    if (destination[b] < 0) continue;
+    Packer p(bodies_out[destination[b]]);
+    pack_body(p, bodies, b);
+    ++body_count[destination[b]];
+    ++counters_.migrated;
+  }
+  for (const ContactSpring& s : carried) {
+    const int si = owned_slot(s.body_i), sj = owned_slot(s.body_j);
+    const int di = si >= 0 ? destination[si] : -1, dj = sj >= 0 ? destination[sj] : -1;
+    if (di >= 0) {
+      Packer p(springs_out[di]);
+      pack_spring(p, s);
+      ++spring_count[di];
+    }
+    if (dj >= 0 && dj != di) {
+      Packer p(springs_out[dj]);
+      pack_spring(p, s);
+      ++spring_count[dj];
+    }
+  }
+  for (auto it = wall_contacts_.entries.begin(); it != wall_contacts_.entries.end();) {
+    const int slot = owned_slot(std::get<0>(it->first));
+    const int d = slot >= 0 ? destination[slot] : -1;
+    if (d < 0) {
+      ++it;
+      continue;
+    }
+    Packer p(walls_out[d]);
+    p.put(std::get<0>(it->first));
+    p.put(std::get<1>(it->first));
+    p.put(std::get<2>(it->first));
+    p.put(it->second.spring);
+    p.put(it->second.last_touch);
+    ++wall_count[d];
+    it = wall_contacts_.entries.erase(it);
+  }
+  std::vector<Buffer> out(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    Packer p(out[k]);
+    p.put(body_count[k]);
+    p.put(spring_count[k]);
+    p.put(wall_count[k]);
+    out[k].insert(out[k].end(), bodies_out[k].begin(), bodies_out[k].end());
+    out[k].insert(out[k].end(), springs_out[k].begin(), springs_out[k].end());
+    out[k].insert(out[k].end(), walls_out[k].begin(), walls_out[k].end());
+  }
+  const std::vector<Buffer> in = exchange(comm_, neighbours_, out, tag_migration, counters_.migration);
+
+  // The bodies that stay and those that arrive, in id order.
+  Bodies kept;
+  for (std::size_t b = 0; b < owned_; ++b)
+    if (destination[b] < 0) copy_body(bodies, b, kept);
+  for (std::size_t k = 0; k < n; ++k) {
+    Unpacker u(in[k]);
+    const auto nb = u.get<std::int64_t>(), ns = u.get<std::int64_t>(), nw = u.get<std::int64_t>();
+    for (std::int64_t i = 0; i < nb; ++i) unpack_body(u, kept);
+    for (std::int64_t i = 0; i < ns; ++i) carried.push_back(unpack_spring(u));
+    for (std::int64_t i = 0; i < nw; ++i) {
+      const auto body = u.get<std::int64_t>();
+      const auto sphere = u.get<std::int32_t>();
+      const auto wall = u.get<std::int32_t>();
+      const Vec3 spring = u.get_vec();
+      const auto last_touch = u.get<std::int64_t>();
+      wall_contacts_.entries[{body, sphere, wall}] = {spring, last_touch};
+    }
+  }
+  std::vector<std::size_t> order(kept.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return kept.id[a] < kept.id[b]; });
+  Bodies sorted;
+  for (std::size_t k : order) copy_body(kept, k, sorted);
+  bodies = std::move(sorted);
+  owned_ = bodies.size();
+}
+
+void DistributedSimulation::mark_built() {
+  const Bodies& bodies = state_.bodies;
+  // The ghosts' contact spheres the new list refers to: the only ones a step must move.
+  const int first_ghost_sphere = frames_.first[owned_];
+  ghost_spheres_.clear();
+  for (std::size_t c = 0; c < list_.sphere_a.size(); ++c)
+    for (const int k : {list_.sphere_a[c], list_.sphere_b[c]})
+      if (k >= first_ghost_sphere) ghost_spheres_.push_back(k);
+  std::sort(ghost_spheres_.begin(), ghost_spheres_.end());
+  ghost_spheres_.erase(std::unique(ghost_spheres_.begin(), ghost_spheres_.end()), ghost_spheres_.end());
+  built_unwrapped_.resize(owned_);
+  built_orientation_.assign(bodies.orientation.begin(), bodies.orientation.begin() + static_cast<std::ptrdiff_t>(owned_));
+  for (std::size_t b = 0; b < owned_; ++b) built_unwrapped_[b] = unwrapped(state_.box, bodies, b);
+  built_length_ = state_.box.length;
+  built_tilt_ = state_.box.tilt_xy;
+}
+
+double DistributedSimulation::largest_displacement() const {
+  // ContactList::needs_rebuild's measure, over the owned bodies.
+  const Bodies& bodies = state_.bodies;
+  double largest = 0.0;
+  for (std::size_t b = 0; b < owned_; ++b) {
+    const double reach = state_.shapes[bodies.shape[b]].bounding_radius;
+    const double moved = (unwrapped(state_.box, bodies, b) - built_unwrapped_[b]).norm() +
+                         rotation_displacement_bound(bodies.orientation[b], built_orientation_[b], reach);
+    largest = std::max(largest, moved);
+  }
+  return largest;
+}
+
+void DistributedSimulation::step(bool measure) {
+  Bodies& bodies = state_.bodies;
+  const double dt = settings_.dt;
+  auto mark = std::chrono::steady_clock::now();
+  kick(bodies, state_.shapes, 0.5 * dt, owned_);                     // 1
+  drift(bodies, state_.shapes, dt, settings_.rotation, owned_);      // 2
+  state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;                // 3
+  wrap_into_box(state_.box, bodies, owned_);
+  const double local_largest = largest_displacement();
+  counters_.integrate_seconds += seconds_since(mark);
+  const std::int64_t evaluation = state_.step + 1;
+
+  // 4: the rebuild vote (the largest displacement over all ranks) and the ghost refresh travel
+  // together, while the owned bodies' sphere frames are computed; a refresh that a rebuild then
+  // makes useless costs one message per neighbour.
+  double global_largest = 0.0;
+  MPI_Request vote = MPI_REQUEST_NULL;
+  check_mpi(MPI_Iallreduce(&local_largest, &global_largest, 1, MPI_DOUBLE, MPI_MAX, comm_, &vote), "MPI_Iallreduce");
+  pack_refresh(refresh_out_, refresh_in_);
+  PendingExchange pending;
+  pending.start(comm_, neighbours_, refresh_out_, refresh_in_, tag_refresh, counters_.refresh);
+  seconds_since(mark);
+  frames_.update(state_, 0, owned_);                                 // 5 (owned)
+  counters_.frames_seconds += seconds_since(mark);
+  pending.finish(counters_.refresh);  // counts its own wait
+  seconds_since(mark);
+  check_mpi(MPI_Wait(&vote, MPI_STATUS_IGNORE), "MPI_Wait");
+  ++counters_.collective.calls;
+  ++counters_.collective.messages;
+  counters_.collective.bytes += sizeof(double);
+  counters_.collective.seconds += seconds_since(mark);
+  unpack_refresh(refresh_in_, bodies);
+  const double box_change = (state_.box.length - built_length_).cwiseAbs().maxCoeff() +
+                            std::abs(state_.box.tilt_xy - built_tilt_);
+  if (2.0 * global_largest + box_change > settings_.skin) {
+    std::vector<ContactSpring> carried = list_.touching_springs(state_, frames_, state_.step);
+    migrate(carried);
+    select_ghosts();
+    seconds_since(mark);  // communication is counted by its own counters
+    frames_.layout(state_);
+    frames_.update(state_);                                          // 5 (all, new layout)
+    counters_.frames_seconds += seconds_since(mark);
+    list_.build(state_, frames_, std::move(carried), state_.step, &owned_mask_);
+    mark_built();
+    counters_.build_seconds += seconds_since(mark);
+    ++counters_.rebuilds;
+  } else {
+    frames_.update_listed(state_, owned_, bodies.size(), ghost_spheres_);  // 5 (ghosts' listed spheres)
+    counters_.frames_seconds += seconds_since(mark);
+  }
+  ContactTotals totals = compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, dt, evaluation,
+                                        {.update_springs = true, .observe = measure, .owned = &owned_mask_},
+                                        scratch_);                   // 6
+  counters_.force_seconds += seconds_since(mark);
+  if (measure) last_totals_ = reduce(totals);
+  seconds_since(mark);
+  add_body_forces();
+  kick(bodies, state_.shapes, 0.5 * dt, owned_);                     // 7
+  state_.step = evaluation;
+  state_.time += dt;
+  ++counters_.steps;
+  counters_.integrate_seconds += seconds_since(mark);
+}
+
+void DistributedSimulation::add_body_forces() {
+  // Simulation::add_body_forces, on the owned bodies.
+  Bodies& bodies = state_.bodies;
+  if (settings_.gravity != Vec3::Zero())
+    for (std::size_t b = 0; b < owned_; ++b) bodies.force[b] += state_.shapes[bodies.shape[b]].mass() * settings_.gravity;
+  if (settings_.drag_time > 0.0) {
+    const double rate = 1.0 / settings_.drag_time;
+    for (std::size_t b = 0; b < owned_; ++b) {
+      bodies.force[b] -= (rate * state_.shapes[bodies.shape[b]].mass()) * bodies.velocity[b];
+      bodies.torque[b] -= rate * bodies.angular_momentum[b];
+    }
+  }
+}
+
+void DistributedSimulation::scale_box(const Vec3& factor) {
+  // Simulation::scale_box on every body this rank holds: a ghost moves by the same arithmetic
+  // as its owner's copy, so it stays identical to it.
+  Box& box = state_.box;
+  const Vec3 centre = box.lo + 0.5 * box.length;
+  for (Vec3& x : state_.bodies.position) x = centre + (x - centre).cwiseProduct(factor);
+  box.length = box.length.cwiseProduct(factor);
+  box.lo = centre - 0.5 * box.length;
+  for (Wall& w : state_.walls) w.point = centre + (w.point - centre).cwiseProduct(factor);
+  check_box();
+  check_decomposition(decomposition_.grid(), box, state_.walls, ghost_width_);
+}
+
+ContactTotals DistributedSimulation::evaluate_unchanged(std::vector<ContactRecord>* records) const {
+  // Between steps the owned bodies have had their second half kick, the ghosts not yet (they
+  // hold the velocities of the force evaluation): bring the copies' ghosts up to date first.
+  SystemState copy = state_;
+  refresh_ghosts(copy.bodies);
+  ContactList list = list_;
+  WallContacts walls = wall_contacts_;
+  return compute_forces(copy, frames_, list, walls, settings_.contact, settings_.dt, state_.step + 1,
+                        {.update_springs = false, .observe = true, .records = records, .owned = &owned_mask_},
+                        scratch_);
+}
+
+std::vector<double> DistributedSimulation::sum_over_ranks(const std::vector<double>& local) const {
+  return sum_in_rank_order(comm_, local, counters_.collective);
+}
+
+double DistributedSimulation::max_over_ranks(double local) const {
+  double global = local;
+  check_mpi(MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+  return global;
+}
+
+ContactTotals DistributedSimulation::reduce(const ContactTotals& local) const {
+  std::vector<double> v = {static_cast<double>(local.sphere_contacts), static_cast<double>(local.body_contacts),
+                           static_cast<double>(local.wall_contacts), local.elastic_energy};
+  for (int k = 0; k < 9; ++k) v.push_back(local.virial(k));
+  for (const Vec3& f : local.wall_force) v.insert(v.end(), {f.x(), f.y(), f.z()});
+  const std::vector<double> t = sum_in_rank_order(comm_, v, counters_.collective);
+  ContactTotals g;
+  g.sphere_contacts = static_cast<std::int64_t>(t[0]);
+  g.body_contacts = static_cast<std::int64_t>(t[1]);
+  g.wall_contacts = static_cast<std::int64_t>(t[2]);
+  g.elastic_energy = t[3];
+  for (int k = 0; k < 9; ++k) g.virial(k) = t[4 + k];
+  g.wall_force.resize(local.wall_force.size());
+  for (std::size_t w = 0; w < g.wall_force.size(); ++w) g.wall_force[w] = Vec3(t[13 + 3 * w], t[14 + 3 * w], t[15 + 3 * w]);
+  return g;
+}
+
+Observation DistributedSimulation::observe() const {
+  // Simulation::observe's arithmetic on the owned bodies, then summed over ranks in rank order.
+  const Bodies& bodies = state_.bodies;
+  const KineticEnergy kinetic = kinetic_energy(bodies, state_.shapes, owned_);
+  const ContactTotals totals = evaluate_unchanged(nullptr);
+  Mat3 kinetic_tensor = Mat3::Zero();
+  Vec3 momentum = Vec3::Zero(), angular_momentum = Vec3::Zero();
+  for (std::size_t b = 0; b < owned_; ++b) {
+    const double m = state_.shapes[bodies.shape[b]].mass();
+    kinetic_tensor += m * bodies.velocity[b] * bodies.velocity[b].transpose();
+    momentum += m * bodies.velocity[b];
+    Vec3 x = bodies.position[b];
+    x += bodies.image[b].cast<double>().cwiseProduct(state_.box.length);
+    x.x() += bodies.image[b].y() * state_.box.tilt_xy;
+    angular_momentum += x.cross(m * bodies.velocity[b]) + bodies.angular_momentum[b];
+  }
+  std::vector<double> v = {kinetic.translational,
+                           kinetic.rotational,
+                           totals.elastic_energy,
+                           static_cast<double>(totals.sphere_contacts),
+                           static_cast<double>(totals.body_contacts),
+                           static_cast<double>(totals.wall_contacts)};
+  for (int k = 0; k < 9; ++k) v.push_back(kinetic_tensor(k));
+  for (int k = 0; k < 9; ++k) v.push_back(totals.virial(k));
+  for (int k = 0; k < 3; ++k) v.push_back(momentum(k));
+  for (int k = 0; k < 3; ++k) v.push_back(angular_momentum(k));
+  const std::vector<double> t = sum_in_rank_order(comm_, v, counters_.collective);
+  Observation o;
+  o.step = state_.step;
+  o.time = state_.time;
+  o.kinetic.translational = t[0];
+  o.kinetic.rotational = t[1];
+  o.elastic_energy = t[2];
+  o.sphere_contacts = static_cast<std::int64_t>(t[3]);
+  o.body_contacts = static_cast<std::int64_t>(t[4]);
+  o.wall_contacts = static_cast<std::int64_t>(t[5]);
+  Mat3 kinetic_sum, virial;
+  for (int k = 0; k < 9; ++k) {
+    kinetic_sum(k) = t[6 + k];
+    virial(k) = t[15 + k];
+  }
+  o.momentum = Vec3(t[24], t[25], t[26]);
+  o.angular_momentum = Vec3(t[27], t[28], t[29]);
+  o.stress = (kinetic_sum + virial) / state_.box.volume();
+  o.pressure = o.stress.trace() / 3.0;
+  return o;
+}
+
+std::vector<ContactRecord> DistributedSimulation::contacts() const {
+  std::vector<ContactRecord> local;
+  evaluate_unchanged(&local);
+  const Bodies& bodies = state_.bodies;
+  // Records travel with global ids in place of slots; then slots become indices into the
+  // id-sorted global body list (snapshot()'s order).
+  Buffer mine;
+  Packer p(mine);
+  for (const ContactRecord& r : local) {
+    p.put(bodies.id[r.body_i]);
+    p.put(r.body_j >= 0 ? bodies.id[r.body_j] : static_cast<std::int64_t>(r.body_j));
+    p.put(r.sphere_i);
+    p.put(r.sphere_j);
+    p.put(r.normal);
+    p.put(r.overlap);
+    p.put(r.normal_force);
+    p.put(r.force);
+    p.put(r.branch);
+    p.put(r.lever_i);
+  }
+  Buffer ids;
+  Packer pi(ids);
+  for (std::size_t b = 0; b < owned_; ++b) pi.put(bodies.id[b]);
+  std::vector<std::int64_t> all_ids;
+  for (const Buffer& b : all_gather(comm_, ids, counters_.collective)) {
+    Unpacker u(b);
+    while (!u.done()) all_ids.push_back(u.get<std::int64_t>());
+  }
+  std::sort(all_ids.begin(), all_ids.end());
+  auto index_of = [&](std::int64_t id) {
+    return static_cast<int>(std::lower_bound(all_ids.begin(), all_ids.end(), id) - all_ids.begin());
+  };
+  struct Keyed {
+    std::tuple<int, std::int64_t, std::int64_t, int, int> key;
+    ContactRecord record;
+  };
+  std::vector<Keyed> keyed;
+  for (const Buffer& b : all_gather(comm_, mine, counters_.collective)) {
+    Unpacker u(b);
+    while (!u.done()) {
+      ContactRecord r;
+      const auto id_i = u.get<std::int64_t>(), id_j = u.get<std::int64_t>();
+      r.sphere_i = u.get<int>();
+      r.sphere_j = u.get<int>();
+      r.normal = u.get_vec();
+      r.overlap = u.get<double>();
+      r.normal_force = u.get<double>();
+      r.force = u.get_vec();
+      r.branch = u.get_vec();
+      r.lever_i = u.get_vec();
+      r.body_i = index_of(id_i);
+      const bool wall = id_j < 0;
+      r.body_j = wall ? static_cast<int>(id_j) : index_of(id_j);
+      // Serial order: sphere pairs by (id_i, id_j, sphere_i, sphere_j), then walls by (wall, id, sphere).
+      keyed.push_back({wall ? std::tuple{1, -1 - id_j, id_i, r.sphere_i, 0} : std::tuple{0, id_i, id_j, r.sphere_i, r.sphere_j},
+                       r});
+    }
+  }
+  std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) { return a.key < b.key; });
+  std::vector<ContactRecord> out;
+  out.reserve(keyed.size());
+  for (const Keyed& k : keyed) out.push_back(k.record);
+  return out;
+}
+
+SystemState DistributedSimulation::snapshot() const {
+  const Bodies& bodies = state_.bodies;
+  const std::vector<std::int64_t> owned_ids(bodies.id.begin(), bodies.id.begin() + static_cast<std::ptrdiff_t>(owned_));
+  Buffer mine;
+  Packer p(mine);
+  p.put(static_cast<std::int64_t>(owned_));
+  for (std::size_t b = 0; b < owned_; ++b) pack_body(p, bodies, b);
+  // A spring of a pair across ranks lives on both (identical): the owner of body_i sends it.
+  std::vector<ContactSpring> springs = list_.touching_springs(state_, frames_, state_.step);
+  std::erase_if(springs, [&](const ContactSpring& s) {
+    return !std::binary_search(owned_ids.begin(), owned_ids.end(), s.body_i);
+  });
+  p.put(static_cast<std::int64_t>(springs.size()));
+  for (const ContactSpring& s : springs) pack_spring(p, s);
+  std::vector<WallSpring> walls;
+  for (const auto& [key, entry] : wall_contacts_.entries)
+    if (entry.last_touch == state_.step) walls.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), entry.spring});
+  p.put(static_cast<std::int64_t>(walls.size()));
+  for (const WallSpring& w : walls) {
+    p.put(w.body);
+    p.put(w.sphere);
+    p.put(w.wall);
+    p.put(w.spring);
+  }
+
+  SystemState s;
+  s.shapes = state_.shapes;
+  s.box = state_.box;
+  s.walls = state_.walls;
+  s.step = state_.step;
+  s.time = state_.time;
+  s.rng = state_.rng;
+  s.forces_current = true;
+  Bodies gathered;
+  for (const Buffer& b : all_gather(comm_, mine, counters_.collective)) {
+    Unpacker u(b);
+    const auto nb = u.get<std::int64_t>();
+    for (std::int64_t k = 0; k < nb; ++k) unpack_body(u, gathered);
+    const auto ns = u.get<std::int64_t>();
+    for (std::int64_t k = 0; k < ns; ++k) s.contact_history.push_back(unpack_spring(u));
+    const auto nw = u.get<std::int64_t>();
+    for (std::int64_t k = 0; k < nw; ++k) {
+      WallSpring w;
+      w.body = u.get<std::int64_t>();
+      w.sphere = u.get<std::int32_t>();
+      w.wall = u.get<std::int32_t>();
+      w.spring = u.get_vec();
+      s.wall_history.push_back(w);
+    }
+  }
+  std::vector<std::size_t> order(gathered.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return gathered.id[a] < gathered.id[b]; });
+  for (std::size_t k : order) copy_body(gathered, k, s.bodies);
+  std::sort(s.contact_history.begin(), s.contact_history.end(),
+            [](const ContactSpring& a, const ContactSpring& b) { return spring_key(a) < spring_key(b); });
+  std::sort(s.wall_history.begin(), s.wall_history.end(), [](const WallSpring& a, const WallSpring& b) {
+    return std::tie(a.body, a.sphere, a.wall) < std::tie(b.body, b.sphere, b.wall);
+  });
+  return s;
+}
+
+}  // namespace superdem
