@@ -14,6 +14,7 @@
 #include "io/json_reader.hpp"
 #include "io/shape_file.hpp"
 #include "protocols/packing.hpp"
+#include "protocols/shear.hpp"
 
 namespace superdem {
 
@@ -168,9 +169,15 @@ CaseConfig read_case(const nlohmann::json& json, const std::string& base_dir) {
     const nlohmann::json& protocol = r.raw("protocol");
     if (!protocol.is_object()) throw Error("/protocol", "must be an object, e.g. {\"type\": \"packing\"}");
     const JsonReader p(protocol, "/protocol");
-    if (!p.has("type")) throw Error("/protocol/type", "missing: the protocol's type (\"packing\")");
-    if (c.walls_x) throw Error("/protocol", "the packing protocol compresses a periodic box: /box/x must be \"periodic\"");
-    c.protocol = packing_settings_json(read_packing_settings(protocol, "/protocol"));
+    if (!p.has("type")) throw Error("/protocol/type", "missing: the protocol's type (\"packing\" or \"shear\")");
+    const std::string type = p.choice_or("type", "packing", {"packing", "shear"});
+    if (type == "packing") {
+      if (c.walls_x) throw Error("/protocol", "the packing protocol compresses a periodic box: /box/x must be \"periodic\"");
+      c.protocol = packing_settings_json(read_packing_settings(protocol, "/protocol"));
+    } else {
+      if (!c.walls_x) throw Error("/box/x", "the shear protocol shears between walls: /box/x must be \"walls\"");
+      c.protocol = shear_settings_json(read_shear_settings(protocol, "/protocol"));
+    }
     out["protocol"] = c.protocol;
   }
   if (r.has("steps") && r.has("duration")) throw Error("/steps", "give only one of \"steps\" and \"duration\"");

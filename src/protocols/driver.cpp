@@ -10,6 +10,7 @@
 #include "measure/radial_distribution.hpp"
 #include "measure/stability.hpp"
 #include "protocols/packing.hpp"
+#include "protocols/shear.hpp"
 
 namespace superdem {
 
@@ -64,6 +65,7 @@ class PackingDriver final : public RunDriver {
 
 std::unique_ptr<RunDriver> make_driver(const CaseConfig& config) {
   if (config.protocol.is_null()) return std::make_unique<PlainDriver>(config.steps);
+  if (config.protocol.value("type", "") == "shear") return make_shear_driver(config.protocol);
   return std::make_unique<PackingDriver>(config.protocol);
 }
 

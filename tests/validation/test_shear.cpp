@@ -1,0 +1,146 @@
+// Plane shear of frictionless bidisperse spheres between rough walls (protocols/shear.hpp,
+// issue 7), a small cell (187 spheres, 12 x 7 a cross-section, gap about 22 a, I about 1e-2):
+//  - no slip: the near-wall velocity profile meets each wall's velocity at the frozen layer's
+//    edge (within 10% of v_upp), and the first mobile layer moves with its wall;
+//  - momentum balance: the shear stress on the two walls, and on the walls and in the bulk
+//    (contact + kinetic stress of a slab away from the walls), agree within their errors, and
+//    the normal stress equals the servo's target Pxx on both walls and in the bulk;
+//  - frictionless spheres follow Peyneau & Roux (2008): mu~ = 0.1 + 0.5 I^0.5 (mu0 = 0.1,
+//    d = 5 mu0, alpha = 0.5; PHYSICS.md §8), here within 0.03 (a small cell);
+//  - the protocol's state round-trips through its JSON: a copy continues bit for bit.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "dynamics/simulation.hpp"
+#include "io/case_config.hpp"
+#include "protocols/shear.hpp"
+
+using namespace superdem;
+
+namespace {
+
+nlohmann::json shear_case(double mu, double v_upp) {
+  return {{"shapes", {{{"name", "small"}, {"sphere", 1.0}}, {{"name", "large"}, {"sphere", 1.4}}}},
+          {"bodies", {{{"shape", "small"}, {"count", 137}}, {{"shape", "large"}, {"count", 50}}}},
+          {"box", {{"size", {60.0, 12.0, 7.0}}, {"x", "walls"}}},
+          {"contact", {{"mu", mu}}},
+          {"seed", 1},
+          {"protocol",
+           {{"type", "shear"},
+            {"pressure", 1e-3},
+            {"v_upp", v_upp},
+            {"fill_gamma_factor", 11.0},
+            {"average_strain", 2.0},
+            {"window_strain", 1.0},
+            {"min_transient_strain", 1.0},
+            {"max_transient_strain", 6.0}}}};
+}
+
+struct Sheared {
+  nlohmann::json result;
+  double seconds = 0.0;
+};
+
+const Sheared& frictionless() {
+  static const Sheared run = [] {
+    const CaseConfig c = read_case(shear_case(0.0, 1.0), ".");
+    Simulation sim(initial_state(c), c.settings);
+    ShearProtocol protocol(read_shear_settings(c.protocol, "/protocol"));
+    const auto start = std::chrono::steady_clock::now();
+    while (!protocol.advance(sim)) {
+    }
+    Sheared s;
+    s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    s.result = protocol.result(sim);
+    return s;
+  }();
+  return run;
+}
+
+double mean(const nlohmann::json& j) { return j.at("mean").get<double>(); }
+double error(const nlohmann::json& j) { return j.at("error").get<double>(); }
+
+}  // namespace
+
+TEST(Shear, SteadyStateIsDetected) {
+  const nlohmann::json& r = frictionless().result;
+  EXPECT_TRUE(r["steady_state"]["detected"].get<bool>()) << r["steady_state"].dump();
+  std::printf("shear run: %.1f s; steady at strain %.2f\n", frictionless().seconds,
+              r["steady_state"]["strain_at_start_of_average"].get<double>());
+}
+
+TEST(Shear, NoSlipAtTheRoughWalls) {
+  // The near-wall velocity profile, extrapolated to the frozen layer's edge, meets the wall's
+  // velocity within 10% of v_upp (a flat frictionless wall lets such a layer slide at a large
+  // fraction of v_upp); and the first mobile layer moves with its wall, not with the middle.
+  const nlohmann::json& r = frictionless().result;
+  const double lower = r["wall_slip"]["lower"].get<double>(), upper = r["wall_slip"]["upper"].get<double>();
+  std::printf("wall slip (v_upp = 1): lower %.4f, upper %.4f; first layer relative to its wall: %.4f, %.4f\n", lower,
+              upper, r["first_layer"]["relative_lower"].get<double>(), r["first_layer"]["relative_upper"].get<double>());
+  EXPECT_LT(std::abs(lower), 0.1);
+  EXPECT_LT(std::abs(upper), 0.1);
+  EXPECT_LT(std::abs(r["first_layer"]["relative_lower"].get<double>()), 0.25);
+  EXPECT_LT(std::abs(r["first_layer"]["relative_upper"].get<double>()), 0.25);
+}
+
+TEST(Shear, WallAndBulkStressesAgree) {
+  const nlohmann::json& r = frictionless().result;
+  const nlohmann::json& w = r["wall_stress"];
+  const nlohmann::json& b = r["bulk"];
+  auto agree = [](const nlohmann::json& x, const nlohmann::json& y, const char* what) {
+    const double tol = 3.0 * std::hypot(error(x), error(y));
+    std::printf("%s: %.3f +- %.3f vs %.3f +- %.3f\n", what, mean(x), error(x), mean(y), error(y));
+    EXPECT_LT(std::abs(mean(x) - mean(y)), tol) << what;
+  };
+  agree(w["tau_upper"], w["tau_lower"], "shear stress, upper vs lower wall");
+  agree(w["tau_upper"], b["sigma_xy"], "shear stress, upper wall vs bulk");
+  agree(w["p_upper"], b["sigma_xx"], "normal stress, upper wall vs bulk");
+  agree(w["p_upper"], w["p_lower"], "normal stress, upper vs lower wall");
+  // The servo holds Pxx = 1e-3 kn = 200.
+  EXPECT_LT(std::abs(mean(w["p_upper"]) - 200.0), 3.0 * error(w["p_upper"]));
+  // The bulk stress is symmetric for spheres (torque balance of frictionless contacts).
+  EXPECT_NEAR(mean(b["sigma_xy"]), mean(b["sigma_yx"]), 1e-9 * std::abs(mean(b["sigma_xy"])));
+}
+
+TEST(Shear, FrictionlessSpheresFollowPeyneauRoux) {
+  const nlohmann::json& r = frictionless().result;
+  const double i = mean(r["inertial_number"]["bulk"]);
+  const double mu = mean(r["mu"]);
+  const double expected = 0.1 + 0.5 * std::sqrt(i);
+  std::printf("I = %.4g (nominal %.4g), mu~ = %.4f +- %.4f (wall), %.4f +- %.4f (bulk); Peyneau-Roux %.4f\n", i,
+              r["inertial_number"]["nominal"].get<double>(), mu, error(r["mu"]), mean(r["bulk"]["mu"]),
+              error(r["bulk"]["mu"]), expected);
+  EXPECT_GT(i, 1e-3);
+  EXPECT_LT(i, 3e-2);
+  EXPECT_NEAR(mu, expected, 0.03);
+}
+
+TEST(Shear, ProtocolStateRoundTripsBitForBit) {
+  // Mid-fill and mid-shear: a copy of the simulation and of the protocol's JSON state continues
+  // exactly as the original.
+  const CaseConfig c = read_case(shear_case(0.5, 1.0), ".");
+  Simulation sim(initial_state(c), c.settings);
+  ShearSettings settings = read_shear_settings(c.protocol, "/protocol");
+  settings.fill_hold_time = 0.1;  // reach the shear phase fast: the fill's quality is not tested here
+  settings.fill_tolerance = 0.5;
+  ShearProtocol protocol(settings);
+  int advances = 0;
+  while (protocol.phase() == ShearPhase::fill && advances < 100000) protocol.advance(sim), ++advances;
+  ASSERT_EQ(protocol.phase(), ShearPhase::shear);
+  for (int k = 0; k < 20; ++k) protocol.advance(sim);
+  Simulation copy(sim.snapshot(), sim.settings());
+  ShearProtocol restored(settings);
+  restored.restore(nlohmann::json::parse(protocol.state_json().dump()));
+  for (int k = 0; k < 20; ++k) {
+    protocol.advance(sim);
+    restored.advance(copy);
+  }
+  for (std::size_t b = 0; b < sim.state().bodies.size(); ++b) {
+    ASSERT_EQ(sim.state().bodies.position[b], copy.state().bodies.position[b]) << b;
+    ASSERT_EQ(sim.state().bodies.velocity[b], copy.state().bodies.velocity[b]) << b;
+  }
+  EXPECT_EQ(sim.state().walls[1].point, copy.state().walls[1].point);
+  EXPECT_EQ(protocol.state_json().dump(), restored.state_json().dump());
+}
