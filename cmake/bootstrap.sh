@@ -44,7 +44,9 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_
 case "$action" in
   build) ;;
   demo)
-    build/superdem run campaigns/cases/demo.json --output results/demo --overwrite
+    # The demo campaign (campaigns/demo.json): six 100-body packings, every case resumable;
+    # run again, it skips what is finished.
+    build/superdem campaign run campaigns/demo.json --jobs "$jobs"
     ;;
   test)
     ctest --test-dir build -LE slow --output-on-failure -j"$jobs"
