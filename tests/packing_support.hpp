@@ -1,0 +1,66 @@
+#pragma once
+// Sphere packings made by the packing protocol, and the checks the packing tests share.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "dynamics/simulation.hpp"
+#include "io/case_config.hpp"
+#include "protocols/driver.hpp"
+#include "protocols/packing.hpp"
+
+namespace superdem::packing_tests {
+
+struct Packed {
+  nlohmann::json result;
+  Simulation sim;
+};
+
+inline Packed pack_spheres(int n, double mu, int seed, double start_phi) {
+  const nlohmann::json j = {{"shapes", {{{"name", "ball"}, {"sphere", 1.0}}}},
+                            {"bodies", {{{"shape", "ball"}, {"count", n}}}},
+                            {"box", {{"packing_fraction", start_phi}}},
+                            {"contact", {{"mu", mu}}},
+                            {"seed", seed},
+                            {"initial", {{"speed", 0.1}}},
+                            {"protocol", {{"type", "packing"}}}};
+  const CaseConfig c = read_case(j, ".");
+  Simulation sim(initial_state(c), c.settings);
+  PackingProtocol protocol(read_packing_settings(c.protocol, "/protocol"));
+  const auto start = std::chrono::steady_clock::now();
+  while (!protocol.advance(sim)) {
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  nlohmann::json r = measure_packing(sim);
+  r["audit"] = protocol.audit_json();
+  std::printf("[ packing ] %d spheres, mu %g, seed %d: phi %.4f, z %.3f (all %.3f, rattlers %.3f), P %.3e, "
+              "t %.1f, %lld steps, %lld probes, %.1f s\n",
+              n, mu, seed, r["packing_fraction"]["phi"].get<double>(), r["coordination"]["z_no_rattlers"].get<double>(),
+              r["coordination"]["z_all"].get<double>(), r["coordination"]["rattler_fraction"].get<double>(),
+              r["audit"]["contact_pressure"].get<double>(), sim.state().time, static_cast<long long>(sim.state().step),
+              static_cast<long long>(protocol.probes()), seconds);
+  return {r, std::move(sim)};
+}
+
+inline void expect_stable_audit(const nlohmann::json& r) {
+  const nlohmann::json& a = r["audit"];
+  EXPECT_NEAR(a["contact_pressure"].get<double>(), 1e-5, 0.05e-5);
+  EXPECT_LE(a["kinetic_over_elastic"].get<double>(), 1e-3);
+  EXPECT_LE(a["max_net_force_over_mean_contact_force"].get<double>(), 1e-2);
+}
+
+
+/// Runs on without compression and without drag: a stable packing keeps its z and P.
+inline void expect_stable_on(Packed& p) {
+  const double z_before = p.result["coordination"]["z_no_rattlers"].get<double>();
+  const double p_before = p.result["stress"]["pressure_kn_units"].get<double>();
+  p.sim.mutable_settings().drag_time = 0.0;
+  p.sim.run(static_cast<std::int64_t>(5.0 / p.sim.settings().dt));
+  const nlohmann::json after = measure_packing(p.sim);
+  EXPECT_NEAR(after["coordination"]["z_no_rattlers"].get<double>(), z_before, 0.05);
+  EXPECT_NEAR(after["stress"]["pressure_kn_units"].get<double>(), p_before, 0.05 * p_before);
+}
+
+
+}  // namespace superdem::packing_tests
