@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -102,26 +103,47 @@ Timing run_superdem(const Scene& sc, const std::string& anchors, std::int64_t st
   return t;
 }
 
+/// The deck LAMMPS runs. The dense deck fixes its skin (`neighbor 0.2 bin`); for any other
+/// skin a copy is written into `work` with that one line replaced by `${skin}`, so every other
+/// line (and the `include in.contacts` relative to the deck's folder, our working directory)
+/// stays the anchors' own.
+std::filesystem::path lammps_deck(const Scene& sc, const std::string& anchors, double skin,
+                                  const std::filesystem::path& work) {
+  const std::filesystem::path deck = std::filesystem::path(anchors) / sc.lammps_deck;
+  if (sc.lammps_deck.find("in.bench") != std::string::npos || skin == 0.2) return deck;
+  const std::filesystem::path patched = work / "in.dense.skin";
+  if (std::filesystem::exists(patched)) return patched;
+  std::ifstream in(deck);
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string deck_text = text.str();
+  const std::string fixed = "neighbor       0.2 bin";
+  const std::size_t at = deck_text.find(fixed);
+  if (at == std::string::npos) throw Error(deck.string(), "no '" + fixed + "' line to give the skin scan its skin");
+  deck_text.replace(at, fixed.size(), "variable       skin index 0.2\nneighbor       ${skin} bin");
+  std::ofstream(patched) << deck_text;
+  return patched;
+}
+
 /// Runs LAMMPS by argument vector (no shell) and reads its loop time.
 double run_lammps(const Scene& sc, const std::string& anchors, std::int64_t steps, int ranks, double skin,
                   const std::filesystem::path& work) {
-  const std::filesystem::path deck = std::filesystem::path(anchors) / sc.lammps_deck;
+  const std::filesystem::path deck = lammps_deck(sc, anchors, skin, work);
   const std::filesystem::path log = work / fmt::format("{}_np{}.log", sc.name, ranks);
   std::vector<std::string> args = {"mpirun", "--allow-run-as-root", "--oversubscribe", "-np", std::to_string(ranks),
                                    "lmp", "-in", deck.string(), "-var", "data",
                                    (std::filesystem::path(anchors) / sc.lammps_data).string(), "-var", "rigid",
                                    sc.rigid ? "1" : "0", "-var", "nrun", std::to_string(steps), "-log", log.string(),
-                                   "-screen", "none"};
-  if (sc.lammps_deck.find("in.bench") != std::string::npos) {
-    args.insert(args.end(), {"-var", "skin", fmt::format("{}", skin)});
-  } else {
+                                   "-screen", "none", "-var", "skin", fmt::format("{}", skin)};
+  const std::filesystem::path deck_folder = (std::filesystem::path(anchors) / sc.lammps_deck).parent_path();
+  if (sc.lammps_deck.find("in.bench") == std::string::npos) {
     args.insert(args.end(), {"-var", "erate", fmt::format("{}", sc.erate), "-var", "tag",
                              (work / sc.name).string()});
   }
   const pid_t pid = fork();
   if (pid == 0) {
     // The dense deck includes in.contacts from its own folder; everything it writes goes to `work`.
-    if (chdir(deck.parent_path().c_str()) != 0) _exit(127);
+    if (chdir(deck_folder.c_str()) != 0) _exit(127);
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -171,7 +193,10 @@ int bench_command(int argc, char** argv) {
   app.add_option("--repeats", repeats, "timed repeats per scene (the median is reported)")->check(CLI::Range(1, 99));
   app.add_option("--scale", scale, "multiply every scene's step count")->check(CLI::Range(1e-3, 1e3));
   app.add_option("--skin", skin, "superdem's Verlet skin")->check(CLI::Range(1e-4, 2.0));
-  app.add_option("--lammps-skin", lammps_skin, "LAMMPS' neighbour skin (dilute decks only)");
+  bool skin_scan = false;
+  app.add_option("--lammps-skin", lammps_skin, "LAMMPS' neighbour skin")->check(CLI::Range(1e-3, 2.0));
+  app.add_flag("--lammps-skin-scan", skin_scan,
+               "also run LAMMPS at skins 0.2, 0.1, 0.05, 0.02 on 1 and 2 ranks and report its best");
   app.add_flag("--no-lammps", no_lammps, "do not run LAMMPS beside");
   app.add_option("--json", json_out, "also write the table as JSON");
   try {
@@ -197,34 +222,74 @@ int bench_command(int argc, char** argv) {
     const std::size_t bodies = probe.bodies.size();
     const std::size_t spheres = bodies * probe.shapes[0].spheres.size();
     const std::int64_t steps = std::max<std::int64_t>(10, std::llround(sc.steps * scale));
+    // Repeats interleave the codes (superdem, then LAMMPS at each skin on 1 and 2 ranks), so
+    // that the shared machine's load drifts over all of them alike.
+    std::vector<double> skins = {lammps_skin};
+    if (skin_scan)
+      for (double k : {0.2, 0.1, 0.05, 0.02})
+        if (k != lammps_skin) skins.push_back(k);
     std::vector<double> rates;
+    std::vector<std::vector<double>> l1(skins.size()), l2(skins.size());
     Timing last;
     for (int r = 0; r < repeats; ++r) {
       last = run_superdem(sc, anchors, steps, skin);
       rates.push_back(last.steps_per_second);
+      if (!lammps) continue;
+      for (std::size_t k = 0; k < skins.size(); ++k) {
+        l1[k].push_back(run_lammps(sc, anchors, steps, 1, skins[k], work));
+        l2[k].push_back(run_lammps(sc, anchors, steps, 2, skins[k], work));
+      }
     }
     const double ours = median(rates);
-    double theirs = 0, theirs2 = 0;
-    if (lammps) {
-      std::vector<double> l1, l2;
-      for (int r = 0; r < repeats; ++r) {
-        l1.push_back(run_lammps(sc, anchors, steps, 1, lammps_skin, work));
-        l2.push_back(run_lammps(sc, anchors, steps, 2, lammps_skin, work));
-      }
-      theirs = median(l1);
-      theirs2 = median(l2);
-    }
+    std::vector<double> m1(skins.size(), 0.0), m2(skins.size(), 0.0);
+    for (std::size_t k = 0; k < skins.size() && lammps; ++k) m1[k] = median(l1[k]), m2[k] = median(l2[k]);
+    const double theirs = m1[0], theirs2 = m2[0];
     fmt::print("{:<15} {:>7} {:>7} {:>11.4g} {:>13.4g} {:>12.4g} {:>11.4g} {:>9} {:>9.4g} {:>5}/{:<5} {:>11.5f} {:>10} {:>6}\n",
                sc.name, bodies, steps, ours, ours * spheres, ours * bodies, theirs,
                theirs > 0 ? fmt::format("{:.2f}", ours / theirs) : "-", theirs2, last.contacts_start,
                last.contacts_end, last.ke_end / std::max(last.ke_start, 1e-300), last.candidates, last.builds);
+    nlohmann::json row = {{"scene", sc.name}, {"bodies", bodies}, {"spheres", spheres}, {"steps", steps},
+                          {"steps_per_second", ours}, {"sphere_steps_per_second", ours * spheres},
+                          {"lammps_skin", lammps_skin},
+                          {"lammps_steps_per_second_1rank", theirs}, {"lammps_steps_per_second_2ranks", theirs2},
+                          {"ratio_1rank", theirs > 0 ? ours / theirs : 0.0}, {"contacts_start", last.contacts_start},
+                          {"contacts_end", last.contacts_end}, {"ke_start", last.ke_start}, {"ke_end", last.ke_end},
+                          {"candidate_pairs", last.candidates}, {"list_builds", last.builds}};
+    if (skin_scan && lammps) {
+      const std::size_t b1 = std::max_element(m1.begin(), m1.end()) - m1.begin();
+      const std::size_t b2 = std::max_element(m2.begin(), m2.end()) - m2.begin();
+      std::string l1_text, l2_text;
+      nlohmann::json scan = nlohmann::json::array();
+      for (std::size_t k = 0; k < skins.size(); ++k) {
+        l1_text += fmt::format(" {:g}:{:.4g}", skins[k], m1[k]);
+        l2_text += fmt::format(" {:g}:{:.4g}", skins[k], m2[k]);
+        scan.push_back({{"skin", skins[k]}, {"steps_per_second_1rank", m1[k]}, {"steps_per_second_2ranks", m2[k]}});
+      }
+      fmt::print("  LAMMPS skin:steps/s  1 rank{}  best {:g} -> ratio {:.2f}  |  2 ranks{}  best {:g} -> ratio {:.2f}\n",
+                 l1_text, skins[b1], ours / m1[b1], l2_text, skins[b2], ours / m2[b2]);
+      row["lammps_skin_scan"] = scan;
+      row["lammps_best_1rank"] = {{"skin", skins[b1]}, {"steps_per_second", m1[b1]}, {"ratio", ours / m1[b1]}};
+      row["lammps_best_2ranks"] = {{"skin", skins[b2]}, {"steps_per_second", m2[b2]}, {"ratio", ours / m2[b2]}};
+    }
     std::fflush(stdout);
-    table.push_back({{"scene", sc.name}, {"bodies", bodies}, {"spheres", spheres}, {"steps", steps},
-                     {"steps_per_second", ours}, {"sphere_steps_per_second", ours * spheres},
-                     {"lammps_steps_per_second_1rank", theirs}, {"lammps_steps_per_second_2ranks", theirs2},
-                     {"ratio_1rank", theirs > 0 ? ours / theirs : 0.0}, {"contacts_start", last.contacts_start},
-                     {"contacts_end", last.contacts_end}, {"ke_start", last.ke_start}, {"ke_end", last.ke_end},
-                     {"candidate_pairs", last.candidates}, {"list_builds", last.builds}});
+    table.push_back(row);
+  }
+  if (skin_scan && lammps) {
+    fmt::print("\n# against LAMMPS' best skin (medians of {}): superdem steps/s over LAMMPS steps/s\n", repeats);
+    fmt::print("{:<15} {:>11} {:>11} {:>6} {:>8} {:>11} {:>6} {:>8} {:>10} {:>10}\n", "scene", "superdem", "L 1rk best",
+               "skin", "ratio", "L 2rk best", "skin", "ratio", fmt::format("ratio@{:g}", lammps_skin),
+               fmt::format("ratio2@{:g}", lammps_skin));
+    for (const nlohmann::json& row : table) {
+      const auto& s0 = row["lammps_skin_scan"][0];
+      fmt::print("{:<15} {:>11.4g} {:>11.4g} {:>6g} {:>8.2f} {:>11.4g} {:>6g} {:>8.2f} {:>10.2f} {:>10.2f}\n",
+                 row["scene"].get<std::string>(), row["steps_per_second"].get<double>(),
+                 row["lammps_best_1rank"]["steps_per_second"].get<double>(), row["lammps_best_1rank"]["skin"].get<double>(),
+                 row["lammps_best_1rank"]["ratio"].get<double>(),
+                 row["lammps_best_2ranks"]["steps_per_second"].get<double>(), row["lammps_best_2ranks"]["skin"].get<double>(),
+                 row["lammps_best_2ranks"]["ratio"].get<double>(),
+                 row["steps_per_second"].get<double>() / s0["steps_per_second_1rank"].get<double>(),
+                 row["steps_per_second"].get<double>() / s0["steps_per_second_2ranks"].get<double>());
+    }
   }
   if (!json_out.empty()) std::ofstream(json_out) << table.dump(2) << "\n";
   if (lammps) std::filesystem::remove_all(work);
