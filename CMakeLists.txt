@@ -75,6 +75,7 @@ superdem_test_binary(superdem_slow_tests slow ${CMAKE_SOURCE_DIR}/tests/slow/*.c
 if(EXISTS ${CMAKE_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
+add_subdirectory(analysis)  # the figures' analysis binaries (analysis/CMakeLists.txt)
 
 # Benchmarks (never timed tests).
 file(GLOB SUPERDEM_PERF_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/perf/*.cpp)

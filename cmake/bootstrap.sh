@@ -47,6 +47,7 @@ case "$action" in
     # The demo campaign (campaigns/demo.json): six 100-body packings, every case resumable;
     # run again, it skips what is finished.
     build/superdem campaign run campaigns/demo.json --jobs "$jobs"
+    build/superdem figures results/demo -o results/demo/figures
     ;;
   test)
     ctest --test-dir build -LE slow --output-on-failure -j"$jobs"

@@ -8,5 +8,6 @@ int run_command(int argc, char** argv);    ///< superdem run case.json
 int clump_command(int argc, char** argv);  ///< superdem clump --s S ...
 int bench_command(int argc, char** argv);  ///< superdem bench
 int campaign_command(int argc, char** argv);  ///< superdem campaign run|status FILE
+int figures_command(int argc, char** argv);  ///< superdem figures RESULTS_OR_CAMPAIGN
 
 }  // namespace superdem

@@ -19,6 +19,7 @@ void usage() {
       "usage: superdem <command> [options]   (superdem <command> --help for each)\n\n"
       "  run CASE.json     run one simulation case\n"
       "  campaign          run a campaign's cases (resumable), or show their state\n"
+      "  figures RESULTS   every figure with data in a campaign's results (analysis/)\n"
       "  clump             build, check and export a superball clump\n"
       "  bench             the reference scenes, side by side with LAMMPS where installed\n"
       "  version           print the version");
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
     if (command == "clump") return superdem::clump_command(argc - 1, argv + 1);
     if (command == "bench") return superdem::bench_command(argc - 1, argv + 1);
     if (command == "campaign") return superdem::campaign_command(argc - 1, argv + 1);
+    if (command == "figures") return superdem::figures_command(argc - 1, argv + 1);
     if (command == "version" || command == "--version") {
       std::puts(SUPERDEM_VERSION);
       return 0;

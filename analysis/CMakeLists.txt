@@ -1,0 +1,27 @@
+# The analysis binaries: one per figure of the study (analysis/README in figures/README.md).
+# superdem_analysis holds the reading, reduction and plotting code; each figure's main() is a
+# few lines. The binaries sit in <build>/analysis/, where `superdem figures` looks for them
+# (beside its own executable, then in analysis/ beside it).
+add_library(superdem_analysis STATIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/results.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/stats.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/output.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fig2.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fig3.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/figure_main.cpp)
+target_include_directories(superdem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(superdem_analysis PUBLIC superdem_lib)
+
+foreach(fig fig2 fig3)
+  add_executable(superdem-${fig} ${CMAKE_CURRENT_SOURCE_DIR}/${fig}_main.cpp)
+  target_link_libraries(superdem-${fig} PRIVATE superdem_analysis)
+endforeach()
+
+# The unit tests (tests/unit/test_analysis_*.cpp) call the library directly and run the binaries.
+if(TARGET superdem_unit_tests)
+  target_link_libraries(superdem_unit_tests PRIVATE superdem_analysis)
+  target_compile_definitions(superdem_unit_tests PRIVATE
+    SUPERDEM_FIG2_BINARY="$<TARGET_FILE:superdem-fig2>"
+    SUPERDEM_FIG3_BINARY="$<TARGET_FILE:superdem-fig3>")
+  add_dependencies(superdem_unit_tests superdem-fig2 superdem-fig3)
+endif()

@@ -1,0 +1,67 @@
+#pragma once
+/// Reading a campaign's results for the analysis binaries.
+///
+/// Guarantees: `read_campaign_results(folder)` reads `folder/campaign.json` (the runner's index,
+/// campaigns/README.md "Results") and, for every case it lists, `folder/<id>/result.json`.
+/// A case without `result.json` has not finished: it is skipped and listed, never an error.
+/// Anything damaged (an unreadable or malformed index or result, a key missing or of the wrong
+/// type, a case id that could name a file outside the folder, an index parameter that disagrees
+/// with the case the result was made from) is a superdem::Error naming the file and the JSON
+/// path, so that a figure is never made from half-read data.
+///
+/// The physics of a case is taken from its result (the resolved case in `result.json/case`:
+/// `contact/mu`, `seed`, the one shape's `s`, 2 for a sphere), not from the index: the index
+/// only names the cases and their fidelity (the one parameter the case does not record).
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace superdem::analysis {
+
+/// One finished case with a packing result.
+struct PackingCase {
+  std::string id;
+  std::string result_file;  ///< the result.json it was read from
+  double s = 2.0;           ///< the superball exponent of the case's one shape
+  std::string fidelity;     ///< the campaign's `fidelity` parameter; empty when not a parameter
+  double mu = 0.0;          ///< sphere friction coefficient, /case/contact/mu
+  long seed = 1;            ///< /case/seed
+  nlohmann::json packing;   ///< result.json's `packing` object (src/protocols/driver.cpp)
+};
+
+/// A case that is listed in the index but cannot be used, and why.
+struct SkippedCase {
+  std::string id;
+  std::string reason;  ///< "not finished (no result.json)", "not a packing run"
+};
+
+struct CampaignResults {
+  std::string folder;                ///< results/<campaign>
+  std::string name;                  ///< the campaign's name (index key `campaign`)
+  std::vector<PackingCase> packings;  ///< in the index's order
+  std::vector<SkippedCase> skipped;
+};
+
+/// Reads the index and every finished case (see the guarantees above).
+CampaignResults read_campaign_results(const std::string& folder);
+
+/// The value at `pointer` (e.g. "/packing_fraction/phi") of `j`, which must be a number.
+/// Throws superdem::Error("<file>: <prefix><pointer>", ...) when it is missing or not a number.
+double number_at(const nlohmann::json& j, const std::string& pointer, const std::string& file,
+                 const std::string& prefix = "/packing");
+
+/// The same for an array of numbers.
+std::vector<double> numbers_at(const nlohmann::json& j, const std::string& pointer,
+                               const std::string& file, const std::string& prefix = "/packing");
+
+/// A series label for a shape: "s = 3", "s = 3*" for the `star` fidelity (the study's 2* and
+/// 3*), "s = 3 (paper)" for any other fidelity when `show_fidelity` (the campaign has more than
+/// one non-star fidelity of that s).
+std::string shape_label(double s, const std::string& fidelity, bool show_fidelity);
+
+/// Numbers in CSV and labels: the shortest form that reads back exactly ("0.1", "1e-05", "3").
+std::string format_number(double x);
+
+}  // namespace superdem::analysis

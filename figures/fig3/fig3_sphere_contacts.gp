@@ -1,0 +1,25 @@
+# Sphere contacts per touching body pair (not in the study): made by superdem-fig3 from /tmp/figcamp/results/tiny_packings.
+set datafile separator ','
+set xlabel 'sphere contacts per body pair, k'
+set ylabel 'fraction of body pairs'
+set logscale y
+  set format y '10^{%L}'
+set xrange [0.5:*]
+set xtics 1
+set key top right samplen 1.5
+do for [t in 'png svg'] {
+  if (t eq 'png') {
+    set terminal pngcairo enhanced size 1020,765 font 'DejaVu Sans,24' linewidth 3
+set output 'fig3_sphere_contacts.png'
+fs = 24
+  } else {
+    set terminal svg enhanced size 340,255 font 'DejaVu Sans,8' linewidth 1
+set output 'fig3_sphere_contacts.svg'
+fs = 8
+  }
+  plot \
+  'fig3_sphere_contacts.csv' skip 1 using ($1 == 0 ? $5 : 1/0):7 with linespoints lc rgb '#000000' pt 7 ps 0.9 dt 1 title 's = 2, {/Symbol m} = 0', \
+  'fig3_sphere_contacts.csv' skip 1 using ($1 == 2 ? $5 : 1/0):7 with linespoints lc rgb '#000000' pt 6 ps 0.9 dt 2 title 's = 2, {/Symbol m} = 1', \
+  'fig3_sphere_contacts.csv' skip 1 using ($1 == 3 ? $5 : 1/0):7 with linespoints lc rgb '#1b9e77' pt 7 ps 0.9 dt 1 title 's = 6, {/Symbol m} = 0', \
+  'fig3_sphere_contacts.csv' skip 1 using ($1 == 4 ? $5 : 1/0):7 with linespoints lc rgb '#1b9e77' pt 6 ps 0.9 dt 2 title 's = 6, {/Symbol m} = 1'
+}
