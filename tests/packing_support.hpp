@@ -63,4 +63,17 @@ inline void expect_stable_on(Packed& p) {
 }
 
 
+/// phi and z (rattlers removed) within their bounds, the stopping audit met, and the packing
+/// stable when run on without drag.
+inline void expect_packed_within(Packed& p, double phi_lo, double phi_hi, double z_lo, double z_hi) {
+  const double phi = p.result["packing_fraction"]["phi"].get<double>();
+  const double z = p.result["coordination"]["z_no_rattlers"].get<double>();
+  EXPECT_GE(phi, phi_lo);
+  EXPECT_LE(phi, phi_hi);
+  EXPECT_GE(z, z_lo);
+  EXPECT_LE(z, z_hi);
+  expect_stable_audit(p.result);
+  expect_stable_on(p);
+}
+
 }  // namespace superdem::packing_tests

@@ -51,27 +51,33 @@ void Simulation::step(bool measure) {
   state_.time += dt;
 }
 
-void Simulation::add_body_forces() {
-  Bodies& bodies = state_.bodies;
-  if (settings_.gravity != Vec3::Zero())
-    for (std::size_t b = 0; b < bodies.size(); ++b) bodies.force[b] += state_.shapes[bodies.shape[b]].mass() * settings_.gravity;
-  if (settings_.drag_time > 0.0) {
+void add_body_forces(SystemState& state, const SimulationSettings& settings, std::size_t count) {
+  Bodies& bodies = state.bodies;
+  if (settings.gravity != Vec3::Zero())
+    for (std::size_t b = 0; b < count; ++b) bodies.force[b] += state.shapes[bodies.shape[b]].mass() * settings.gravity;
+  if (settings.drag_time > 0.0) {
     // The half-step velocities of this evaluation; I omega = L for the torque.
-    const double rate = 1.0 / settings_.drag_time;
-    for (std::size_t b = 0; b < bodies.size(); ++b) {
-      bodies.force[b] -= (rate * state_.shapes[bodies.shape[b]].mass()) * bodies.velocity[b];
+    const double rate = 1.0 / settings.drag_time;
+    for (std::size_t b = 0; b < count; ++b) {
+      bodies.force[b] -= (rate * state.shapes[bodies.shape[b]].mass()) * bodies.velocity[b];
       bodies.torque[b] -= rate * bodies.angular_momentum[b];
     }
   }
 }
 
-void Simulation::scale_box(const Vec3& factor) {
-  Box& box = state_.box;
+void scale_box_affinely(SystemState& state, const Vec3& factor) {
+  Box& box = state.box;
   const Vec3 centre = box.lo + 0.5 * box.length;
-  for (Vec3& x : state_.bodies.position) x = centre + (x - centre).cwiseProduct(factor);
+  for (Vec3& x : state.bodies.position) x = centre + (x - centre).cwiseProduct(factor);
   box.length = box.length.cwiseProduct(factor);
   box.lo = centre - 0.5 * box.length;
-  for (Wall& w : state_.walls) w.point = centre + (w.point - centre).cwiseProduct(factor);
+  for (Wall& w : state.walls) w.point = centre + (w.point - centre).cwiseProduct(factor);
+}
+
+void Simulation::add_body_forces() { superdem::add_body_forces(state_, settings_, state_.bodies.size()); }
+
+void Simulation::scale_box(const Vec3& factor) {
+  scale_box_affinely(state_, factor);
   check_box_reach();
 }
 

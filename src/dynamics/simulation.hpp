@@ -73,6 +73,12 @@ class Engine {
   virtual std::size_t candidate_pairs() const = 0;    ///< this rank's
 };
 
+/// Gravity and the viscous drag of `settings` on the first `count` bodies (the owned ones).
+void add_body_forces(SystemState& state, const SimulationSettings& settings, std::size_t count);
+/// Deforms the box affinely by `factor` per axis about its centre, moving every body centre
+/// and wall with it (LAMMPS fix deform remap x); velocities are left as they are.
+void scale_box_affinely(SystemState& state, const Vec3& factor);
+
 class Simulation : public Engine {
  public:
   Simulation(SystemState state, SimulationSettings settings);

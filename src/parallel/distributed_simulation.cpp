@@ -506,29 +506,12 @@ void DistributedSimulation::step(bool measure) {
   counters_.integrate_seconds += seconds_since(mark);
 }
 
-void DistributedSimulation::add_body_forces() {
-  // Simulation::add_body_forces, on the owned bodies.
-  Bodies& bodies = state_.bodies;
-  if (settings_.gravity != Vec3::Zero())
-    for (std::size_t b = 0; b < owned_; ++b) bodies.force[b] += state_.shapes[bodies.shape[b]].mass() * settings_.gravity;
-  if (settings_.drag_time > 0.0) {
-    const double rate = 1.0 / settings_.drag_time;
-    for (std::size_t b = 0; b < owned_; ++b) {
-      bodies.force[b] -= (rate * state_.shapes[bodies.shape[b]].mass()) * bodies.velocity[b];
-      bodies.torque[b] -= rate * bodies.angular_momentum[b];
-    }
-  }
-}
+void DistributedSimulation::add_body_forces() { superdem::add_body_forces(state_, settings_, owned_); }
 
 void DistributedSimulation::scale_box(const Vec3& factor) {
-  // Simulation::scale_box on every body this rank holds: a ghost moves by the same arithmetic
-  // as its owner's copy, so it stays identical to it.
-  Box& box = state_.box;
-  const Vec3 centre = box.lo + 0.5 * box.length;
-  for (Vec3& x : state_.bodies.position) x = centre + (x - centre).cwiseProduct(factor);
-  box.length = box.length.cwiseProduct(factor);
-  box.lo = centre - 0.5 * box.length;
-  for (Wall& w : state_.walls) w.point = centre + (w.point - centre).cwiseProduct(factor);
+  // On every body this rank holds: a ghost moves by the same arithmetic as its owner's copy,
+  // so it stays identical to it.
+  scale_box_affinely(state_, factor);
   check_box();
   check_decomposition(decomposition_.grid(), box, state_.walls, ghost_width_);
 }

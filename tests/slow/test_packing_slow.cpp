@@ -12,28 +12,14 @@ using namespace superdem::packing_tests;
 // The issue's size, 1000 spheres (label slow: minutes each).
 TEST(PackingSlow, ThousandFrictionlessSpheres) {
   Packed p = pack_spheres(1000, 0.0, 1, 0.3);
-  const double phi = p.result["packing_fraction"]["phi"].get<double>();
-  const double z = p.result["coordination"]["z_no_rattlers"].get<double>();
   // The issue asks for 0.634-0.645 (random close packing). This protocol's fast compression,
   // which near-cubes need so as not to order, measures 0.629-0.633 for 500-1000 spheres
   // (0.6318 at compression rate 0.05, 0.6333 at 0.01: slower is denser); the bound is what the
   // protocol gives, and the deviation is stated in README ("The packing protocol").
-  EXPECT_GE(phi, 0.625);
-  EXPECT_LE(phi, 0.645);
-  EXPECT_GE(z, 5.9);
-  EXPECT_LE(z, 6.1);
-  expect_stable_audit(p.result);
-  expect_stable_on(p);
+  expect_packed_within(p, 0.625, 0.645, 5.9, 6.1);
 }
 
 TEST(PackingSlow, ThousandFrictionalSpheres) {
   Packed p = pack_spheres(1000, 1.0, 2, 0.3);
-  const double phi = p.result["packing_fraction"]["phi"].get<double>();
-  const double z = p.result["coordination"]["z_no_rattlers"].get<double>();
-  EXPECT_GE(phi, 0.54);
-  EXPECT_LE(phi, 0.58);
-  EXPECT_GE(z, 4.0);
-  EXPECT_LE(z, 4.6);
-  expect_stable_audit(p.result);
-  expect_stable_on(p);
+  expect_packed_within(p, 0.54, 0.58, 4.0, 4.6);
 }

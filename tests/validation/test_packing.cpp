@@ -13,24 +13,10 @@ using namespace superdem::packing_tests;
 // the bounds. The 1000-body versions are the slow tests (tests/slow/test_packing_slow.cpp).
 TEST(PackingValidation, FrictionlessSpheresJamAtRandomClosePackingWithAnIsostaticBackbone) {
   Packed p = pack_spheres(100, 0.0, 1, 0.15);
-  const double phi = p.result["packing_fraction"]["phi"].get<double>();
-  const double z = p.result["coordination"]["z_no_rattlers"].get<double>();
-  EXPECT_GE(phi, 0.634);
-  EXPECT_LE(phi, 0.645);
-  EXPECT_GE(z, 5.9);
-  EXPECT_LE(z, 6.1);
-  expect_stable_audit(p.result);
-  expect_stable_on(p);
+  expect_packed_within(p, 0.634, 0.645, 5.9, 6.1);
 }
 
 TEST(PackingValidation, FrictionalSpheresJamLooseWithFewerContacts) {
   Packed p = pack_spheres(100, 1.0, 1, 0.15);
-  const double phi = p.result["packing_fraction"]["phi"].get<double>();
-  const double z = p.result["coordination"]["z_no_rattlers"].get<double>();
-  EXPECT_GE(phi, 0.54);
-  EXPECT_LE(phi, 0.58);
-  EXPECT_GE(z, 4.0);
-  EXPECT_LE(z, 4.6);
-  expect_stable_audit(p.result);
-  expect_stable_on(p);
+  expect_packed_within(p, 0.54, 0.58, 4.0, 4.6);
 }
