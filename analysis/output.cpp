@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "io/error.hpp"
+#include "io/process.hpp"
 
 namespace superdem::analysis {
 
@@ -37,23 +38,11 @@ void write_text(const std::string& folder, const std::string& name, const std::s
 }
 
 void run_gnuplot(const std::string& folder, const std::string& script) {
-  const pid_t pid = fork();
-  if (pid < 0) throw Error("gnuplot", std::string("cannot fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    if (chdir(folder.c_str()) != 0) _exit(126);
-    char* const argv[] = {const_cast<char*>("gnuplot"), const_cast<char*>(script.c_str()), nullptr};
-    execvp("gnuplot", argv);
-    _exit(127);
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw Error("gnuplot", std::string("waitpid: ") + std::strerror(errno));
+  const int code = run_in_folder({"gnuplot", script}, folder);
   const std::string where = (fs::path(folder) / script).string();
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+  if (code == 127)
     throw Error(where, "gnuplot could not be started (is gnuplot installed? Debian: gnuplot-nox)");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw Error(where, fmt::format("gnuplot failed (exit status {}); its messages are above",
-                                   WIFEXITED(status) ? WEXITSTATUS(status) : -1));
+  if (code != 0) throw Error(where, fmt::format("gnuplot failed (exit status {}); its messages are above", code));
 }
 
 // 3.4 in wide at 300 dpi; 8.5 pt type at 300 dpi is about 35 px, which pngcairo's point size

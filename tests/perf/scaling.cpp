@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "io/process.hpp"
 #include "dynamics/guard.hpp"
 #include "dynamics/simulation.hpp"
 #include "io/case_config.hpp"
@@ -193,20 +194,6 @@ Row measure(const std::string& series, const Rung& rung, std::int64_t n, int rep
   return row;
 }
 
-int run_program(std::vector<std::string> args, const std::string& dir) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(dir.c_str()) != 0) _exit(127);
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execvp(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
 
 void write_plot(const std::string& dir, const std::string& n_clump, std::int64_t ladder_bodies) {
   std::ofstream gp(dir + "/scaling.gp");
@@ -327,7 +314,7 @@ int main(int argc, char** argv) {
                          r.candidates, r.builds, r.compress_seconds);
   }
   write_plot(out, std::filesystem::path(n_rung.file).stem().string(), ladder_bodies);
-  const int rc = run_program({"gnuplot", "scaling.gp"}, out);
+  const int rc = run_in_folder({"gnuplot", "scaling.gp"}, out);
   if (rc != 0) std::fprintf(stderr, "scaling: gnuplot failed (%d)\n", rc);
   std::printf("wrote %s/scaling.{csv,gp,png,svg}\n", out.c_str());
   return rc == 0 ? 0 : 1;

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "io/process.hpp"
 #include "contact/contact_law.hpp"
 #include "dynamics/simulation.hpp"
 #include "io/case_config.hpp"
@@ -171,20 +172,6 @@ Point run_packing(const CaseConfig& c, const SystemState& start, RotationScheme 
   return p;
 }
 
-int run_program(std::vector<std::string> args, const std::string& dir) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(dir.c_str()) != 0) _exit(127);
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execvp(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
 
 void write_plot(const std::string& dir, double omega_tc, double rotor_duration, double packing_duration) {
   const Vec3 I = asymmetric_clump().inertia() / asymmetric_clump().inertia().minCoeff();
@@ -278,7 +265,7 @@ int main(int argc, char** argv) {
     }
   }
   write_plot(out, omega_tc, rotor_duration, packing_duration);
-  const int rc = run_program({"gnuplot", "stability.gp"}, out);
+  const int rc = run_in_folder({"gnuplot", "stability.gp"}, out);
   if (rc != 0) std::fprintf(stderr, "stability: gnuplot failed (%d)\n", rc);
   std::printf("wrote %s/stability.{csv,gp,png,svg}\n", out.c_str());
   return rc == 0 ? 0 : 1;
