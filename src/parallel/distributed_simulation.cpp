@@ -513,7 +513,7 @@ void DistributedSimulation::scale_box(const Vec3& factor) {
   // so it stays identical to it.
   scale_box_affinely(state_, factor);
   check_box();
-  check_decomposition(decomposition_.grid(), box, state_.walls, ghost_width_);
+  check_decomposition(decomposition_.grid(), state_.box, state_.walls, ghost_width_);
 }
 
 ContactTotals DistributedSimulation::evaluate_unchanged(std::vector<ContactRecord>* records) const {
