@@ -51,6 +51,12 @@ void Simulation::step(bool measure) {
   state_.time += dt;
 }
 
+KineticEnergy global_kinetic_energy(const Engine& engine) {
+  const KineticEnergy local = kinetic_energy(engine.local_bodies(), engine.shapes(), engine.owned_count());
+  const std::vector<double> sum = engine.sum_over_ranks({local.translational, local.rotational});
+  return {sum[0], sum[1]};
+}
+
 void add_body_forces(SystemState& state, const SimulationSettings& settings, std::size_t count) {
   Bodies& bodies = state.bodies;
   if (settings.gravity != Vec3::Zero())

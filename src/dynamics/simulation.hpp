@@ -62,8 +62,11 @@ class Engine {
   virtual double time() const = 0;
   virtual const Box& box() const = 0;
   virtual const std::vector<Shape>& shapes() const = 0;
+  virtual const std::vector<Wall>& walls() const = 0;
   virtual std::vector<Wall>& mutable_walls() = 0;
   virtual std::size_t global_body_count() const = 0;
+  /// This rank's bodies: the owned ones in slots [0, owned_count()), then (distributed) ghosts.
+  virtual const Bodies& local_bodies() const = 0;
   virtual Bodies& mutable_local_bodies() = 0;
   virtual std::size_t owned_count() const = 0;
   /// Per-entry global sums over owned bodies' contributions (rank order), and the largest value.
@@ -72,6 +75,10 @@ class Engine {
   virtual std::int64_t list_builds() const = 0;       ///< this rank's
   virtual std::size_t candidate_pairs() const = 0;    ///< this rank's
 };
+
+/// Collective: the kinetic energy of every body (owned bodies per rank, added in rank order;
+/// on one rank exactly kinetic_energy() of the whole state).
+KineticEnergy global_kinetic_energy(const Engine& engine);
 
 /// Gravity and the viscous drag of `settings` on the first `count` bodies (the owned ones).
 void add_body_forces(SystemState& state, const SimulationSettings& settings, std::size_t count);
@@ -106,8 +113,10 @@ class Simulation : public Engine {
   double time() const override { return state_.time; }
   const Box& box() const override { return state_.box; }
   const std::vector<Shape>& shapes() const override { return state_.shapes; }
+  const std::vector<Wall>& walls() const override { return state_.walls; }
   std::vector<Wall>& mutable_walls() override { return state_.walls; }
   std::size_t global_body_count() const override { return state_.bodies.size(); }
+  const Bodies& local_bodies() const override { return state_.bodies; }
   Bodies& mutable_local_bodies() override { return state_.bodies; }
   std::size_t owned_count() const override { return state_.bodies.size(); }
   std::vector<double> sum_over_ranks(const std::vector<double>& local) const override { return local; }

@@ -82,8 +82,10 @@ class DistributedSimulation : public Engine {
   const Box& box() const override { return state_.box; }
   const std::vector<Shape>& shapes() const override { return state_.shapes; }
   /// Walls are known to every rank; change them between steps, identically on every rank.
+  const std::vector<Wall>& walls() const override { return state_.walls; }
   std::vector<Wall>& mutable_walls() override { return state_.walls; }
   std::size_t global_body_count() const override { return global_bodies_; }
+  const Bodies& local_bodies() const override { return state_.bodies; }
   /// The owned bodies, slots [0, owned_count()), for protocols that change velocities or
   /// angular momenta between steps (FIRE, quenches); their ghost copies follow at the next
   /// refresh. Positions change only through scale_box.

@@ -24,15 +24,15 @@ nlohmann::json matrix_json(const Mat3& m) {
 class PlainDriver final : public RunDriver {
  public:
   explicit PlainDriver(std::int64_t steps) : steps_(steps) {}
-  void advance(Simulation& sim) override { sim.step(); }
-  bool finished(const Simulation& sim) const override { return sim.state().step >= steps_; }
+  void advance(Engine& sim) override { sim.step(); }
+  bool finished(const Engine& sim) const override { return sim.step_count() >= steps_; }
   std::string phase() const override { return "run"; }
-  std::optional<double> fraction(const Simulation& sim) const override {
-    return steps_ > 0 ? static_cast<double>(sim.state().step) / static_cast<double>(steps_) : 1.0;
+  std::optional<double> fraction(const Engine& sim) const override {
+    return steps_ > 0 ? static_cast<double>(sim.step_count()) / static_cast<double>(steps_) : 1.0;
   }
   nlohmann::json state_json() const override { return nlohmann::json::object(); }
   void restore(const nlohmann::json&) override {}
-  nlohmann::json result(const Simulation&) const override { return nlohmann::json::object(); }
+  nlohmann::json result(const Engine&) const override { return nlohmann::json::object(); }
   bool final_snapshot() const override { return false; }
 
  private:
@@ -42,13 +42,13 @@ class PlainDriver final : public RunDriver {
 class PackingDriver final : public RunDriver {
  public:
   explicit PackingDriver(const nlohmann::json& settings) : protocol_(read_packing_settings(settings, "/protocol")) {}
-  void advance(Simulation& sim) override { protocol_.advance(sim); }
-  bool finished(const Simulation&) const override { return protocol_.done(); }
+  void advance(Engine& sim) override { protocol_.advance(sim); }
+  bool finished(const Engine&) const override { return protocol_.done(); }
   std::string phase() const override { return protocol_.phase_name(); }
-  std::optional<double> fraction(const Simulation&) const override { return protocol_.progress(); }
+  std::optional<double> fraction(const Engine&) const override { return protocol_.progress(); }
   nlohmann::json state_json() const override { return protocol_.state_json(); }
   void restore(const nlohmann::json& state) override { protocol_.restore(state); }
-  nlohmann::json result(const Simulation& sim) const override {
+  nlohmann::json result(const Engine& sim) const override {
     nlohmann::json j = measure_packing(sim);
     j["protocol"] = {{"settings", packing_settings_json(protocol_.settings())},
                      {"probes", protocol_.probes()},
@@ -69,8 +69,9 @@ std::unique_ptr<RunDriver> make_driver(const CaseConfig& config) {
   return std::make_unique<PackingDriver>(config.protocol);
 }
 
-nlohmann::json measure_packing(const Simulation& sim) {
-  const SystemState& state = sim.state();
+nlohmann::json measure_packing(const Engine& sim) {
+  // The global state on every rank (contacts() slots index snapshot()'s bodies).
+  const SystemState state = sim.snapshot();
   const BodyContacts contacts = group_body_contacts(sim.contacts());
   const double mu = sim.settings().contact.mu;
   const Coordination all = coordination(state, contacts, RattlerRule::for_friction(mu));

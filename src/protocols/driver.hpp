@@ -3,6 +3,9 @@
 /// that decides when the run is over. The run command (cli/run_command.cpp) owns files, logs,
 /// signals and checkpoints; a driver owns only the physics schedule and its own state, which
 /// goes into every checkpoint (CheckpointInfo::protocol) so a resumed run continues bit for bit.
+/// A driver sees the Engine (serial Simulation or DistributedSimulation): under MPI every rank
+/// runs the same driver on its share, and every decision it takes comes from global values
+/// (collective, the same bits on every rank), so the drivers of all ranks stay identical.
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -18,16 +21,16 @@ class RunDriver {
  public:
   virtual ~RunDriver() = default;
   /// Advances the simulation by at least one step.
-  virtual void advance(Simulation& sim) = 0;
-  virtual bool finished(const Simulation& sim) const = 0;
+  virtual void advance(Engine& sim) = 0;
+  virtual bool finished(const Engine& sim) const = 0;
   /// Phase name and progress in [0, 1] (nullopt when unknown) for progress lines.
   virtual std::string phase() const = 0;
-  virtual std::optional<double> fraction(const Simulation& sim) const = 0;
+  virtual std::optional<double> fraction(const Engine& sim) const = 0;
   /// The driver's state for checkpoints ("{}" for a plain run) and its inverse.
   virtual nlohmann::json state_json() const = 0;
   virtual void restore(const nlohmann::json& state) = 0;
-  /// What the driver adds to result.json (measurements of the final state).
-  virtual nlohmann::json result(const Simulation& sim) const = 0;
+  /// What the driver adds to result.json (measurements of the final state). Collective.
+  virtual nlohmann::json result(const Engine& sim) const = 0;
   /// The final state is worth a snapshot with its contacts (for the renderer and analysis).
   virtual bool final_snapshot() const = 0;
 };
@@ -37,7 +40,7 @@ std::unique_ptr<RunDriver> make_driver(const CaseConfig& config);
 
 /// Every measurement of PHYSICS.md §6 on a (packed) state: phi, z with and without rattlers,
 /// sphere contacts per body pair, g(r), contact topology, P(f), the stress tensor, kinetic
-/// energy, cubatic order and the stability audit.
-nlohmann::json measure_packing(const Simulation& sim);
+/// energy, cubatic order and the stability audit. Collective (it gathers the global state).
+nlohmann::json measure_packing(const Engine& sim);
 
 }  // namespace superdem

@@ -13,17 +13,20 @@ namespace {
 
 const char* names[] = {"compress", "relax", "hold", "done"};
 
-double log_length(const Simulation& sim) { return std::log(sim.state().box.length.x()); }
+double log_length(const Engine& sim) { return std::log(sim.box().length.x()); }
 
 /// The elastic energy a packing of these bodies has at the target pressure, roughly: one
 /// contact per body carrying f = P kn r^2 (r the mean bounding radius), E = f^2 / (2 kn). The
 /// quiet test of a probe uses it when the packing has (almost) no contacts, so that a gas at
 /// rest counts as quiet.
-double energy_floor(const Simulation& sim, double target_pressure) {
-  const SystemState& s = sim.state();
-  double r2 = 0.0;
-  for (int k : s.bodies.shape) r2 += s.shapes[k].bounding_radius * s.shapes[k].bounding_radius;
-  const double n = static_cast<double>(s.bodies.size());
+double energy_floor(const Engine& sim, double target_pressure) {
+  const Bodies& b = sim.local_bodies();
+  const std::vector<Shape>& shapes = sim.shapes();
+  double local = 0.0;
+  for (std::size_t k = 0; k < sim.owned_count(); ++k)
+    local += shapes[b.shape[k]].bounding_radius * shapes[b.shape[k]].bounding_radius;
+  const double r2 = sim.sum_over_ranks({local})[0];
+  const double n = static_cast<double>(sim.global_body_count());
   const double f_over_kn = target_pressure * r2 / std::max(n, 1.0);
   return 0.5 * n * sim.settings().contact.kn * f_over_kn * f_over_kn;
 }
@@ -40,9 +43,9 @@ double PackingProtocol::progress() const {
   return std::clamp(0.9 - 0.4 * std::min(decades, 1.0), 0.5, 0.95);
 }
 
-void PackingProtocol::start(PackingPhase phase, const Simulation& sim) {
+void PackingProtocol::start(PackingPhase phase, const Engine& sim) {
   phase_ = phase;
-  phase_started_ = sim.state().time;
+  phase_started_ = sim.time();
   if (phase == PackingPhase::compress) {
     stage_start_log_length_ = log_length(sim);
     stage_started_ = true;
@@ -52,16 +55,16 @@ void PackingProtocol::start(PackingPhase phase, const Simulation& sim) {
 namespace {
 
 /// Under d ln L = -e every body-body sphere contact closes by e (n . R): dP_c / de.
-double affine_bulk_modulus(const Simulation& sim) {
+double affine_bulk_modulus(const Engine& sim) {
   double bulk = 0.0;
   for (const ContactRecord& c : sim.contacts())
     if (c.body_j >= 0) bulk += c.normal.dot(c.branch) * c.normal.dot(c.branch);
-  return bulk / (3.0 * sim.state().box.volume());
+  return bulk / (3.0 * sim.box().volume());
 }
 
 }  // namespace
 
-void PackingProtocol::probe(const Simulation& sim) {
+void PackingProtocol::probe(const Engine& sim) {
   // The packing is at rest (or as near as relax_time allows): P_c decides the next box.
   ++probes_;
   const double here = log_length(sim);
@@ -89,7 +92,7 @@ void PackingProtocol::probe(const Simulation& sim) {
   target_log_length_ = here + std::clamp(step, -settings_.stage_strain, settings_.stage_strain);
 }
 
-bool PackingProtocol::advance(Simulation& sim) {
+bool PackingProtocol::advance(Engine& sim) {
   if (phase_ == PackingPhase::done) return true;
   const double dt = sim.settings().dt;
   if (phase_ == PackingPhase::compress && !stage_started_) start(PackingPhase::compress, sim);
@@ -104,12 +107,12 @@ bool PackingProtocol::advance(Simulation& sim) {
     sim.step(k + 1 == settings_.measure_every);
   }
   const ContactTotals& totals = sim.last_totals();
-  pressure_ = totals.virial.trace() / (3.0 * sim.state().box.volume()) / sim.settings().contact.kn;
-  const double kinetic = kinetic_energy(sim.state().bodies, sim.state().shapes).total();
-  const double elapsed = sim.state().time - phase_started_;
-  if (sim.state().time > settings_.max_time)
+  pressure_ = totals.virial.trace() / (3.0 * sim.box().volume()) / sim.settings().contact.kn;
+  const double kinetic = global_kinetic_energy(sim).total();
+  const double elapsed = sim.time() - phase_started_;
+  if (sim.time() > settings_.max_time)
     throw Error("/protocol/max_time", fmt::format("no stable packing after t = {} (phase {}, P = {:.3g}, {} probes)",
-                                                  sim.state().time, phase_name(), pressure_, probes_));
+                                                  sim.time(), phase_name(), pressure_, probes_));
   const double target = settings_.target_pressure;
   const bool in_tolerance = std::abs(pressure_ / target - 1.0) <= settings_.tolerance;
   switch (phase_) {
@@ -149,18 +152,23 @@ bool PackingProtocol::advance(Simulation& sim) {
   return phase_ == PackingPhase::done;
 }
 
-bool PackingProtocol::judge(const Simulation& sim) {
+bool PackingProtocol::judge(const Engine& sim) {
   const Observation o = sim.observe();
   const std::vector<ContactRecord> contacts = sim.contacts();
   double mean_normal = 0.0;
   for (const ContactRecord& c : contacts) mean_normal += std::abs(c.normal_force);
   mean_normal = contacts.empty() ? 0.0 : mean_normal / contacts.size();
   double worst_force = 0.0, worst_torque = 0.0;
-  for (const Vec3& f : sim.state().bodies.force) worst_force = std::max(worst_force, f.norm());
-  for (const Vec3& t : sim.state().bodies.torque) worst_torque = std::max(worst_torque, t.norm());
+  const Bodies& b = sim.local_bodies();
+  for (std::size_t k = 0; k < sim.owned_count(); ++k) {
+    worst_force = std::max(worst_force, b.force[k].norm());
+    worst_torque = std::max(worst_torque, b.torque[k].norm());
+  }
+  worst_force = sim.max_over_ranks(worst_force);
+  worst_torque = sim.max_over_ranks(worst_torque);
   const double kinetic_ratio = o.elastic_energy > 0 ? o.kinetic.total() / o.elastic_energy : INFINITY;
   const double force_ratio = mean_normal > 0 ? worst_force / mean_normal : INFINITY;
-  audit_ = {{"time", sim.state().time},
+  audit_ = {{"time", sim.time()},
             {"pressure", o.pressure / sim.settings().contact.kn},
             {"contact_pressure", pressure_},
             {"kinetic_energy", o.kinetic.total()},

@@ -72,7 +72,7 @@ class PackingProtocol {
   explicit PackingProtocol(PackingSettings settings) : settings_(settings) {}
 
   /// Advances the simulation by `measure_every` steps under the protocol; true when done.
-  bool advance(Simulation& sim);
+  bool advance(Engine& sim);
 
   PackingPhase phase() const { return phase_; }
   std::string phase_name() const;
@@ -91,9 +91,9 @@ class PackingProtocol {
   const nlohmann::json& audit_json() const { return audit_; }
 
  private:
-  void start(PackingPhase phase, const Simulation& sim);
-  void probe(const Simulation& sim);
-  bool judge(const Simulation& sim);
+  void start(PackingPhase phase, const Engine& sim);
+  void probe(const Engine& sim);
+  bool judge(const Engine& sim);
   PackingSettings settings_;
   PackingPhase phase_ = PackingPhase::compress;
   double pressure_ = 0.0;                  ///< P_c of the last measurement

@@ -5,7 +5,6 @@
 #include <fmt/format.h>
 #include <numeric>
 #include <tuple>
-#include <unordered_map>
 
 #include "io/error.hpp"
 #include "io/json_reader.hpp"
@@ -77,52 +76,49 @@ double ShearProtocol::progress() const {
   return 0.0;
 }
 
-double ShearProtocol::servo_gamma(const Simulation& sim, double gamma_factor) {
+double ShearProtocol::servo_gamma(const Engine& sim, double gamma_factor) {
   double m = INFINITY;
-  for (const Shape& s : sim.state().shapes) m = std::min(m, s.mass());
+  for (const Shape& s : sim.shapes()) m = std::min(m, s.mass());
   const double tau = std::sqrt(m / sim.settings().contact.kn);
   return gamma_factor * m / tau;
 }
 
-double ShearProtocol::gap(const Simulation& sim) const {
-  const auto& w = sim.state().walls;
+double ShearProtocol::gap(const Engine& sim) const {
+  const auto& w = sim.walls();
   return w[1].point.x() - w[0].point.x();
 }
 
-void ShearProtocol::check(const Simulation& sim) const {
-  const SystemState& s = sim.state();
-  if (s.walls.size() != 2 || s.box.periodic[0] || !s.box.periodic[1] || !s.box.periodic[2] ||
-      s.walls[0].normal != Vec3::UnitX() || s.walls[1].normal != -Vec3::UnitX())
+void ShearProtocol::check(const Engine& sim) const {
+  const Box& box = sim.box();
+  const std::vector<Wall>& walls = sim.walls();
+  if (walls.size() != 2 || box.periodic[0] || !box.periodic[1] || !box.periodic[2] ||
+      walls[0].normal != Vec3::UnitX() || walls[1].normal != -Vec3::UnitX())
     throw Error("/box/x", "the shear protocol needs walls in x and periodic y and z: \"box\": {\"x\": \"walls\", ...}");
-  if (s.box.tilt_xy != 0.0 || s.box.tilt_xy_rate != 0.0)
+  if (box.tilt_xy != 0.0 || box.tilt_xy_rate != 0.0)
     throw Error("/box", "the shear protocol shears with its walls, not with a tilted box");
 }
 
-void ShearProtocol::map_slots(const Simulation& sim) {
-  const Bodies& b = sim.state().bodies;
-  auto ok = [&](const std::vector<std::int64_t>& ids, const std::vector<int>& slots) {
-    if (ids.size() != slots.size()) return false;
-    for (std::size_t k = 0; k < ids.size(); ++k)
-      if (slots[k] < 0 || static_cast<std::size_t>(slots[k]) >= b.size() || b.id[slots[k]] != ids[k]) return false;
-    return true;
-  };
-  if (ok(frozen_lower_, slots_lower_) && ok(frozen_upper_, slots_upper_)) return;
-  std::unordered_map<std::int64_t, int> slot_of;
-  for (std::size_t k = 0; k < b.size(); ++k) slot_of[b.id[k]] = static_cast<int>(k);
+void ShearProtocol::map_slots(const Engine& sim) {
+  // Owned slots change only at list rebuilds (migration, in the distributed engine).
+  if (sim.list_builds() == slots_built_at_) return;
+  const Bodies& b = sim.local_bodies();
   auto map = [&](const std::vector<std::int64_t>& ids, std::vector<int>& slots) {
     slots.clear();
-    for (std::int64_t id : ids) {
-      const auto it = slot_of.find(id);
-      if (it == slot_of.end()) throw Error("protocol", fmt::format("frozen wall body {} is not in the state", id));
-      slots.push_back(it->second);
-    }
+    for (std::size_t k = 0; k < sim.owned_count(); ++k)
+      if (std::binary_search(ids.begin(), ids.end(), b.id[k])) slots.push_back(static_cast<int>(k));
   };
   map(frozen_lower_, slots_lower_);
   map(frozen_upper_, slots_upper_);
+  const std::vector<double> found =
+      sim.sum_over_ranks({static_cast<double>(slots_lower_.size()), static_cast<double>(slots_upper_.size())});
+  if (found[0] != static_cast<double>(frozen_lower_.size()) || found[1] != static_cast<double>(frozen_upper_.size()))
+    throw Error("protocol", fmt::format("{} + {} frozen wall bodies are in the state, {} + {} expected", found[0], found[1],
+                                        frozen_lower_.size(), frozen_upper_.size()));
+  slots_built_at_ = sim.list_builds();
 }
 
-void ShearProtocol::freeze(Simulation& sim) {
-  const SystemState& s = sim.state();
+void ShearProtocol::freeze(Engine& sim) {
+  const SystemState s = sim.snapshot();  // global, bodies in id order: the same choice on every rank
   frozen_lower_.clear();
   frozen_upper_.clear();
   for (std::size_t k = 0; k < s.bodies.size(); ++k) {
@@ -135,24 +131,25 @@ void ShearProtocol::freeze(Simulation& sim) {
                                                     settings_.wall_layer));
   if (frozen_lower_.size() + frozen_upper_.size() >= s.bodies.size())
     throw Error("/protocol/wall_layer", "every body would be frozen to a wall: the cell is too thin for wall_layer");
+  slots_built_at_ = -1;
   map_slots(sim);
   // The layers start at rest with their walls.
-  Bodies& b = sim.mutable_state().bodies;
+  Bodies& b = sim.mutable_local_bodies();
   for (int k : slots_lower_) b.velocity[k].setZero(), b.angular_momentum[k].setZero();
   for (int k : slots_upper_) b.velocity[k].setZero(), b.angular_momentum[k].setZero();
 }
 
-void ShearProtocol::step_once(Simulation& sim) {
+void ShearProtocol::step_once(Engine& sim) {
   const double dt = sim.settings().dt;
-  const double area = sim.state().box.length.y() * sim.state().box.length.z();
+  const double area = sim.box().length.y() * sim.box().length.z();
   const double target = settings_.pressure * sim.settings().contact.kn;
   const bool shearing = phase_ == ShearPhase::shear || phase_ == ShearPhase::average;
   const Vec3 v_wall((pressure_now_ - target) * area / (shearing ? gamma_ : fill_gamma_), shearing ? settings_.v_upp : 0.0, 0.0);
-  std::vector<Wall>& walls = sim.mutable_state().walls;
+  std::vector<Wall>& walls = sim.mutable_walls();
   walls[1].velocity = v_wall;
   walls[1].point += v_wall * dt;  // the wall's drift of this step, before the force evaluation
-  Bodies& b = sim.mutable_state().bodies;
-  const auto& shapes = sim.state().shapes;
+  Bodies& b = sim.mutable_local_bodies();
+  const auto& shapes = sim.shapes();
   // Pre-compensate the first half kick (v += dt/2 F/M, L += dt/2 T) so the drift is rigid.
   auto prepare = [&](const std::vector<int>& slots, const Vec3& v) {
     for (int k : slots) {
@@ -163,17 +160,22 @@ void ShearProtocol::step_once(Simulation& sim) {
   prepare(slots_lower_, Vec3::Zero());
   prepare(slots_upper_, v_wall);
   sim.step(true);
-  Vec3 f_up = sim.last_totals().wall_force[1], f_lo = sim.last_totals().wall_force[0];
+  map_slots(sim);  // a rebuild in the step may have moved (migrated) the frozen bodies
+  Vec3 layer_up = Vec3::Zero(), layer_lo = Vec3::Zero();
   for (int k : slots_lower_) {
-    f_lo += b.force[k];
+    layer_lo += b.force[k];
     b.velocity[k].setZero();
     b.angular_momentum[k].setZero();
   }
   for (int k : slots_upper_) {
-    f_up += b.force[k];
+    layer_up += b.force[k];
     b.velocity[k] = v_wall;
     b.angular_momentum[k].setZero();
   }
+  const std::vector<double> layers =
+      sim.sum_over_ranks({layer_lo.x(), layer_lo.y(), layer_lo.z(), layer_up.x(), layer_up.y(), layer_up.z()});
+  const Vec3 f_lo = sim.last_totals().wall_force[0] + Vec3(layers[0], layers[1], layers[2]);
+  const Vec3 f_up = sim.last_totals().wall_force[1] + Vec3(layers[3], layers[4], layers[5]);
   pressure_now_ = f_up.x() / area;
   sum_p_up_ += f_up.x() / area;
   sum_t_up_ += f_up.y() / area;
@@ -183,15 +185,16 @@ void ShearProtocol::step_once(Simulation& sim) {
   if (shearing) strain_ += settings_.v_upp * dt / gap(sim);
 }
 
-void ShearProtocol::sample_profile(const Simulation& sim) {
-  const SystemState& s = sim.state();
+void ShearProtocol::sample_profile(const Engine& sim) {
+  const SystemState s = sim.snapshot();  // global, bodies in id order; contacts() slots index it
   const double area = s.box.length.y() * s.box.length.z();
   // The block of this sample, by strain into the averaging window.
   const double into = (strain_ - average_started_strain_) / settings_.average_strain;
   const int block = std::clamp(static_cast<int>(std::floor(into * settings_.blocks)), 0, static_cast<int>(settings_.blocks) - 1);
   std::vector<char> frozen(s.bodies.size(), 0);
-  for (int k : slots_lower_) frozen[k] = 1;
-  for (int k : slots_upper_) frozen[k] = 1;
+  for (std::size_t k = 0; k < s.bodies.size(); ++k)
+    frozen[k] = std::binary_search(frozen_lower_.begin(), frozen_lower_.end(), s.bodies.id[k]) ||
+                std::binary_search(frozen_upper_.begin(), frozen_upper_.end(), s.bodies.id[k]);
   std::vector<double>& p = profile_[block];
   for (std::size_t k = 0; k < s.bodies.size(); ++k) {
     if (frozen[k]) continue;
@@ -258,7 +261,7 @@ bool ShearProtocol::steady() {
   return mu_ok && gap_ok;
 }
 
-bool ShearProtocol::advance(Simulation& sim) {
+bool ShearProtocol::advance(Engine& sim) {
   if (phase_ == ShearPhase::done) return true;
   if (!checked_) {
     check(sim);
@@ -269,7 +272,7 @@ bool ShearProtocol::advance(Simulation& sim) {
   if (phase_ != ShearPhase::fill) map_slots(sim);
   sim.mutable_settings().drag_time = 0.0;
   for (std::int64_t k = 0; k < settings_.measure_every; ++k) step_once(sim);
-  const double time = sim.state().time;
+  const double time = sim.time();
   if (time > settings_.max_time)
     throw Error("/protocol/max_time", fmt::format("the shear protocol did not finish by t = {} (phase {})", time, phase_name()));
   const double n = static_cast<double>(interval_steps_);
@@ -309,7 +312,7 @@ bool ShearProtocol::advance(Simulation& sim) {
           average_started_strain_ = strain_;
           average_started_time_ = time;
           transient_samples_ = static_cast<std::int64_t>(s_strain_.size());
-          bin_origin_ = sim.state().walls[0].point.x();
+          bin_origin_ = sim.walls()[0].point.x();
           bins_ = static_cast<std::int64_t>(std::ceil(gap(sim) / settings_.bin_width));
           profile_.assign(settings_.blocks, std::vector<double>(bins_ * per_bin, 0.0));
           bulk_.assign(settings_.blocks, std::vector<double>(10, 0.0));
@@ -328,11 +331,11 @@ bool ShearProtocol::advance(Simulation& sim) {
   return phase_ == ShearPhase::done;
 }
 
-nlohmann::json ShearProtocol::result(const Simulation& sim) const {
+nlohmann::json ShearProtocol::result(const Engine& sim) const {
   nlohmann::json j;
   const double kn = sim.settings().contact.kn;
   const double target = settings_.pressure * kn;
-  const double area = sim.state().box.length.y() * sim.state().box.length.z();
+  const double area = sim.box().length.y() * sim.box().length.z();
   j["settings"] = shear_settings_json(settings_);
   j["servo"] = {{"gamma", gamma_},
                 {"fill_gamma", fill_gamma_},
@@ -565,8 +568,12 @@ void ShearProtocol::restore(const nlohmann::json& state) {
     bins_ = state.at("bins").get<std::int64_t>();
     profile_ = state.at("profile").get<std::vector<std::vector<double>>>();
     bulk_ = state.at("bulk").get<std::vector<std::vector<double>>>();
+    if (!std::is_sorted(frozen_lower_.begin(), frozen_lower_.end()) ||
+        !std::is_sorted(frozen_upper_.begin(), frozen_upper_.end()))
+      throw Error("protocol", "the checkpoint's frozen wall bodies are not in id order");
     slots_lower_.clear();
     slots_upper_.clear();
+    slots_built_at_ = -1;
     checked_ = false;
   } catch (const nlohmann::json::exception& e) {
     throw Error("protocol", std::string("the checkpoint's shear state is damaged: ") + e.what());
@@ -626,13 +633,13 @@ namespace {
 class ShearDriver final : public RunDriver {
  public:
   explicit ShearDriver(const nlohmann::json& settings) : protocol_(read_shear_settings(settings, "/protocol")) {}
-  void advance(Simulation& sim) override { protocol_.advance(sim); }
-  bool finished(const Simulation&) const override { return protocol_.done(); }
+  void advance(Engine& sim) override { protocol_.advance(sim); }
+  bool finished(const Engine&) const override { return protocol_.done(); }
   std::string phase() const override { return protocol_.phase_name(); }
-  std::optional<double> fraction(const Simulation&) const override { return protocol_.progress(); }
+  std::optional<double> fraction(const Engine&) const override { return protocol_.progress(); }
   nlohmann::json state_json() const override { return protocol_.state_json(); }
   void restore(const nlohmann::json& state) override { protocol_.restore(state); }
-  nlohmann::json result(const Simulation& sim) const override { return protocol_.result(sim); }
+  nlohmann::json result(const Engine& sim) const override { return protocol_.result(sim); }
   bool final_snapshot() const override { return true; }
 
  private:

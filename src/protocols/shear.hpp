@@ -49,6 +49,15 @@
 ///  - The bulk shear rate is the least-squares slope of the mobile bodies' v_y(x) over the bins
 ///    inside the bulk slab; the nominal one is v_upp / (wall-to-wall gap).
 ///    I = 2 gammadot a sqrt(rho / Pxx) with Pxx in force / area (Pxx kn).
+///  - Under MPI (DistributedSimulation) every rank runs the protocol: the frozen layers are
+///    chosen from the gathered global state, each rank moves the frozen bodies it owns (their
+///    local slots are mapped again after every list rebuild, when bodies migrate), the wall
+///    forces are summed per rank and then over ranks in rank order (one small collective per
+///    step), and the profiles and bulk stress are measured on the gathered global state. Every
+///    decision comes from these global values, so every rank takes the same ones. On one rank
+///    the sums are the serial ones; between rank counts they differ by rounding, which the
+///    servo (fed by the wall force) carries into the trajectory: runs on different rank counts
+///    agree statistically, runs on the same count bit for bit.
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -90,7 +99,7 @@ class ShearProtocol {
   explicit ShearProtocol(ShearSettings settings) : settings_(settings) {}
 
   /// Advances the simulation by `measure_every` steps; true when done.
-  bool advance(Simulation& sim);
+  bool advance(Engine& sim);
 
   ShearPhase phase() const { return phase_; }
   std::string phase_name() const;
@@ -101,20 +110,20 @@ class ShearProtocol {
   nlohmann::json state_json() const;
   void restore(const nlohmann::json& state);
   /// Every measurement of the averaging window (see the header comment for the rules).
-  nlohmann::json result(const Simulation& sim) const;
+  nlohmann::json result(const Engine& sim) const;
 
   /// Gamma of the servo for this simulation (mass / time).
-  static double servo_gamma(const Simulation& sim, double gamma_factor);
+  static double servo_gamma(const Engine& sim, double gamma_factor);
 
  private:
   struct Accumulators;
-  void check(const Simulation& sim) const;
-  void freeze(Simulation& sim);
-  void map_slots(const Simulation& sim);
-  void step_once(Simulation& sim);
-  void sample_profile(const Simulation& sim);
+  void check(const Engine& sim) const;
+  void freeze(Engine& sim);
+  void map_slots(const Engine& sim);
+  void step_once(Engine& sim);
+  void sample_profile(const Engine& sim);
   bool steady();
-  double gap(const Simulation& sim) const;
+  double gap(const Engine& sim) const;
 
   ShearSettings settings_;
   ShearPhase phase_ = ShearPhase::fill;
@@ -127,8 +136,9 @@ class ShearProtocol {
   double average_started_strain_ = 0.0;
   double shear_started_time_ = 0.0;
   double average_started_time_ = 0.0;
-  std::vector<std::int64_t> frozen_lower_, frozen_upper_;  ///< body ids
-  std::vector<int> slots_lower_, slots_upper_;             ///< their slots (derived)
+  std::vector<std::int64_t> frozen_lower_, frozen_upper_;  ///< body ids (global, sorted)
+  std::vector<int> slots_lower_, slots_upper_;             ///< the owned ones' local slots (derived)
+  std::int64_t slots_built_at_ = -1;                       ///< the engine's list_builds() when mapped
   // Interval sums over the steps since the last sample.
   double sum_p_up_ = 0, sum_t_up_ = 0, sum_p_lo_ = 0, sum_t_lo_ = 0;
   std::int64_t interval_steps_ = 0;
