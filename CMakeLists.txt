@@ -62,7 +62,8 @@ function(superdem_test_binary name label)
   target_link_libraries(${name} PRIVATE superdem_lib GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     SUPERDEM_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
-    SUPERDEM_BINARY="$<TARGET_FILE:superdem>")
+    SUPERDEM_BINARY="$<TARGET_FILE:superdem>"
+    SUPERDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(${name} superdem)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -85,10 +85,16 @@ std::vector<char*> c_strings(std::vector<std::string>& strings) {
   return out;
 }
 
+/// The signal that asks a case process to checkpoint and stop (exit 75). `superdem run` takes
+/// SIGTERM, SIGINT and SIGUSR1; mpirun forwards SIGUSR1 to its ranks and then passes on their
+/// exit code 75, while on SIGTERM it forwards the signal but exits 1 itself (Open MPI 4.1,
+/// measured), which would read as a failure.
+int stop_signal_for(const RunnerOptions& options) { return options.ranks > 0 ? SIGUSR1 : SIGTERM; }
+
 /// fork + execvpe: no shell ever sees the arguments. The child's stdout and stderr go to
-/// `output_fd`, stdin is /dev/null, the case lock is inherited, and the child is sent SIGTERM
-/// when the runner dies (it then checkpoints and exits 75).
-pid_t launch(std::vector<std::string> argv, std::vector<std::string> env, int lock_fd, int output_fd) {
+/// `output_fd`, stdin is /dev/null, the case lock is inherited, and the child is sent
+/// `death_signal` when the runner dies (it then checkpoints and exits 75).
+pid_t launch(std::vector<std::string> argv, std::vector<std::string> env, int lock_fd, int output_fd, int death_signal) {
   std::vector<char*> args = c_strings(argv);
   std::vector<char*> envp = c_strings(env);
   const pid_t parent = getpid();
@@ -96,7 +102,7 @@ pid_t launch(std::vector<std::string> argv, std::vector<std::string> env, int lo
   if (pid < 0) throw Error(argv.front(), std::string("cannot fork: ") + std::strerror(errno));
   if (pid == 0) {
     // Only async-signal-safe calls from here to exec.
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    ::prctl(PR_SET_PDEATHSIG, death_signal);
     if (getppid() != parent) _exit(exit_stopped);  // the runner died before prctl took effect
     const int null_fd = ::open("/dev/null", O_RDONLY);
     if (null_fd >= 0) ::dup2(null_fd, 0);
@@ -132,6 +138,7 @@ Ending classify(int status, const std::string& folder) {
     const char* meaning = code == 2   ? " (bad input)"
                           : code == 3 ? " (internal error)"
                           : code == 4 ? " (the protocol needs more steps than the case allows: raise \"steps\")"
+                          : code == 5 ? " (the runtime guard stopped an unsound run; see the log for the safe dt)"
                           : code == 127 ? " (could not start)"
                                         : "";
     return {CaseState::failed, fmt::format("exit {}{}", code, meaning)};
@@ -314,7 +321,7 @@ int run_campaign(const Campaign& campaign, const RunnerOptions& options, std::FI
                                              fmt::join(argv, " "));
       [[maybe_unused]] const ssize_t written = ::write(output_fd, header.data(), header.size());
       const auto resume_step = newest_checkpoint_step(folder[i]);
-      const pid_t pid = launch(argv, case_environment(options.ranks > 0), lock->fd(), output_fd);
+      const pid_t pid = launch(argv, case_environment(options.ranks > 0), lock->fd(), output_fd, stop_signal_for(options));
       ::close(output_fd);
       lock->write_pid(pid);
       running.push_back({i, pid, std::move(*lock), started, std::nullopt});
@@ -379,7 +386,7 @@ int run_campaign(const Campaign& campaign, const RunnerOptions& options, std::FI
       display.event(fmt::format("stopping on signal {}: the running cases checkpoint and stop; {} case(s) not started",
                                 static_cast<int>(stop_signal), queue.size()));
       queue.clear();
-      for (const RunningCase& r : running) ::kill(r.pid, SIGTERM);
+      for (const RunningCase& r : running) ::kill(r.pid, stop_signal_for(options));
     }
     if (!stop_signal) start_cases();
     if (queue.empty() && running.empty()) break;

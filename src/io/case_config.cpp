@@ -215,13 +215,25 @@ CaseConfig read_case(const nlohmann::json& json, const std::string& base_dir) {
     k.finish();
   }
   out["snapshots"] = {{"every_steps", c.snapshot_every_steps}, {"contacts", c.snapshot_contacts}};
+  if (r.has("guard")) {
+    const JsonReader g = r.object("guard");
+    c.guard_enabled = g.boolean_or("enabled", true);
+    c.guard.interval = g.integer_or("every_steps", c.guard.interval, 1, 1'000'000'000);
+    c.guard.overlap_fraction = g.number_or("overlap_fraction", c.guard.overlap_fraction, 1e-6, 1.0);
+    c.guard.energy_growth = g.number_or("energy_growth", c.guard.energy_growth, 1e-9, 1e9);
+    g.finish();
+  }
+  out["guard"] = {{"enabled", c.guard_enabled},
+                  {"every_steps", c.guard.interval},
+                  {"overlap_fraction", c.guard.overlap_fraction},
+                  {"energy_growth", c.guard.energy_growth}};
   r.finish();
   return c;
 }
 
 std::string case_digest(const CaseConfig& config) {
   nlohmann::json physics = config.resolved;
-  for (const char* key : {"steps", "log_interval", "checkpoint", "snapshots"}) physics.erase(key);
+  for (const char* key : {"steps", "log_interval", "checkpoint", "snapshots", "guard"}) physics.erase(key);
   return digest_hex(physics.dump());
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/guard.hpp"
 #include "dynamics/simulation.hpp"
 #include "state/system_state.hpp"
 
@@ -43,6 +44,10 @@ struct CaseConfig {
   int checkpoint_keep = 2;                   ///< verified checkpoints kept
   std::int64_t snapshot_every_steps = 0;     ///< 0: no snapshots
   bool snapshot_contacts = false;
+  /// The runtime guard (dynamics/guard.hpp): on by default in serial runs; "guard": {"every_steps",
+  /// "overlap_fraction", "energy_growth", "enabled"}. Monitoring, not physics: not in the digest.
+  bool guard_enabled = true;
+  GuardSettings guard;
   nlohmann::json resolved;                ///< the case with every default filled in
 };
 
