@@ -281,8 +281,10 @@ TEST(Restart, SigkillAtRandomMomentsAlwaysResumesToTheSameEnd) {
       if (kill(pid, SIGKILL) == 0) {
         const int code = scenes::wait_for(pid);
         if (code == 128 + SIGKILL) ++kills;
-        for (const auto& e : std::filesystem::directory_iterator(out + "/checkpoints"))
-          if (e.path().extension() == ".partial") ++partial_left;
+        // A kill before the first checkpoint (a slow start on a loaded machine) leaves no folder.
+        if (std::filesystem::exists(out + "/checkpoints"))
+          for (const auto& e : std::filesystem::directory_iterator(out + "/checkpoints"))
+            if (e.path().extension() == ".partial") ++partial_left;
         continue;
       }
     }
