@@ -8,11 +8,14 @@ add_library(superdem_analysis STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/output.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/fig2.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/fig3.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fig45_shear.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fig4.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fig5.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/figure_main.cpp)
 target_include_directories(superdem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(superdem_analysis PUBLIC superdem_lib)
 
-foreach(fig fig2 fig3)
+foreach(fig fig2 fig3 fig4 fig5)
   add_executable(superdem-${fig} ${CMAKE_CURRENT_SOURCE_DIR}/${fig}_main.cpp)
   target_link_libraries(superdem-${fig} PRIVATE superdem_analysis)
 endforeach()
@@ -22,6 +25,8 @@ if(TARGET superdem_unit_tests)
   target_link_libraries(superdem_unit_tests PRIVATE superdem_analysis)
   target_compile_definitions(superdem_unit_tests PRIVATE
     SUPERDEM_FIG2_BINARY="$<TARGET_FILE:superdem-fig2>"
-    SUPERDEM_FIG3_BINARY="$<TARGET_FILE:superdem-fig3>")
-  add_dependencies(superdem_unit_tests superdem-fig2 superdem-fig3)
+    SUPERDEM_FIG3_BINARY="$<TARGET_FILE:superdem-fig3>"
+    SUPERDEM_FIG4_BINARY="$<TARGET_FILE:superdem-fig4>"
+    SUPERDEM_FIG5_BINARY="$<TARGET_FILE:superdem-fig5>")
+  add_dependencies(superdem_unit_tests superdem-fig2 superdem-fig3 superdem-fig4 superdem-fig5)
 endif()

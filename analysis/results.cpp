@@ -155,6 +155,40 @@ CampaignResults read_campaign_results(const std::string& folder) {
   return out;
 }
 
+CampaignIndex read_campaign_index(const std::string& folder) {
+  CampaignIndex out;
+  out.folder = folder;
+  const std::string index_file = (fs::path(folder) / "campaign.json").string();
+  if (!fs::exists(index_file))
+    throw Error(index_file, "not found: not a campaign's results folder (superdem campaign run writes it)");
+  const json index = read_json(index_file);
+  if (!index.is_object() || index.value("format", "") != "superdem-campaign-index")
+    throw Error(index_file + ": /format", "is not \"superdem-campaign-index\"");
+  if (!index.contains("campaign") || !index["campaign"].is_string())
+    throw Error(index_file + ": /campaign", "missing or not a string");
+  out.name = index["campaign"].get<std::string>();
+  if (!index.contains("cases") || !index["cases"].is_array())
+    throw Error(index_file + ": /cases", "missing or not an array");
+  const json& cases = index["cases"];
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const std::string where = index_file + ": /cases/" + std::to_string(k);
+    const json& c = cases[k];
+    if (!c.is_object() || !c.contains("id") || !c["id"].is_string())
+      throw Error(where + "/id", "missing or not a string");
+    IndexedCase entry;
+    entry.id = c["id"].get<std::string>();
+    if (!safe_id(entry.id)) throw Error(where + "/id", "\"" + entry.id + "\" is not a valid case id");
+    entry.parameters = c.value("parameters", json::object());
+    if (!entry.parameters.is_object()) throw Error(where + "/parameters", "is not an object");
+    entry.result_file = (fs::path(folder) / entry.id / "result.json").string();
+    entry.finished = fs::exists(entry.result_file);
+    out.cases.push_back(std::move(entry));
+  }
+  return out;
+}
+
+json read_json_file(const std::string& file) { return read_json(file); }
+
 std::string shape_label(double s, const std::string& fidelity, bool show_fidelity) {
   std::string label = "s = " + format_number(s);
   if (fidelity == "star") return label + "*";

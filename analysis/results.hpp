@@ -47,6 +47,28 @@ struct CampaignResults {
 /// Reads the index and every finished case (see the guarantees above).
 CampaignResults read_campaign_results(const std::string& folder);
 
+/// One case as the campaign index lists it, whatever its protocol (for the flow figures, whose
+/// cases read_campaign_results skips): the id and parameters, checked as read_campaign_results
+/// checks them (a valid id, parameters an object), and where its result is.
+struct IndexedCase {
+  std::string id;
+  nlohmann::json parameters;  ///< an object (empty when the index gives none)
+  std::string result_file;    ///< folder/<id>/result.json
+  bool finished = false;      ///< result_file exists
+};
+
+struct CampaignIndex {
+  std::string folder;
+  std::string name;
+  std::vector<IndexedCase> cases;  ///< in the index's order
+};
+
+/// Reads and checks `folder/campaign.json` alone (the same errors as read_campaign_results).
+CampaignIndex read_campaign_index(const std::string& folder);
+
+/// A JSON file, parsed; an Error naming the file when it cannot be read or is not JSON.
+nlohmann::json read_json_file(const std::string& file);
+
 /// The value at `pointer` (e.g. "/packing_fraction/phi") of `j`, which must be a number.
 /// Throws superdem::Error("<file>: <prefix><pointer>", ...) when it is missing or not a number.
 double number_at(const nlohmann::json& j, const std::string& pointer, const std::string& file,

@@ -27,8 +27,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The figures made by analysis binaries, in order; Fig. 4 and 5 (flow) join here.
-const std::vector<std::string> analysis_figures = {"fig2", "fig3"};
+/// The figures made by analysis binaries, in order: packings (2, 3), then flow (4, 5).
+const std::vector<std::string> analysis_figures = {"fig2", "fig3", "fig4", "fig5"};
 
 /// The analysis binaries' exit code for "no data for this figure" (analysis/figure_main.hpp).
 constexpr int exit_no_data = 5;

@@ -1,0 +1,272 @@
+#include "fig45_shear.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "figure_main.hpp"
+#include "io/error.hpp"
+
+namespace superdem::analysis {
+
+using nlohmann::json;
+
+namespace {
+
+/// The one s of every shape of the case (a bidisperse cell has two sizes of one shape).
+double shear_case_s(const json& result, const json& parameters, const std::string& file) {
+  if (!result.contains("case") || !result["case"].is_object() || !result["case"].contains("shapes") ||
+      !result["case"]["shapes"].is_array() || result["case"]["shapes"].empty())
+    throw Error(file + ": /case/shapes", "missing or empty (the resolved case must be there)");
+  const json& shapes = result["case"]["shapes"];
+  std::optional<double> s;
+  for (std::size_t k = 0; k < shapes.size(); ++k) {
+    const std::string prefix = "/case/shapes/" + std::to_string(k);
+    std::optional<double> here;
+    if (shapes[k].is_object() && shapes[k].contains("sphere")) here = 2.0;
+    if (shapes[k].is_object() && shapes[k].contains("s")) here = number_at(shapes[k], "/s", file, prefix);
+    if (!here) {
+      if (parameters.contains("s")) continue;  // the index names it (checked below)
+      throw Error(file + ": " + prefix + "/s", "the shape states no s and the campaign index gives none");
+    }
+    if (s && std::abs(*s - *here) > 1e-12)
+      throw Error(file + ": " + prefix + "/s",
+                  fmt::format("s = {} differs from shape 0's s = {}: Figs. 4 and 5 need one shape per case", *here, *s));
+    s = here;
+  }
+  if (parameters.contains("s")) {
+    if (!parameters["s"].is_number()) throw Error(file, "the campaign index's parameter s is not a number");
+    const double p = parameters["s"].get<double>();
+    if (s && std::abs(*s - p) > 1e-12)
+      throw Error(file + ": /case/shapes", fmt::format("s = {} differs from the campaign index's s = {}", *s, p));
+    s = p;
+  }
+  return *s;
+}
+
+bool bool_at(const json& j, const json::json_pointer& p, const std::string& file, const std::string& pointer) {
+  if (!j.contains(p)) throw Error(file + ": " + pointer, "missing");
+  if (!j.at(p).is_boolean()) throw Error(file + ": " + pointer, "is not true or false");
+  return j.at(p).get<bool>();
+}
+
+ShearCase read_shear_case(const IndexedCase& entry, const json& result, RateChoice rate) {
+  const std::string& file = entry.result_file;
+  const json& shear = result["shear"];
+  if (!shear.is_object()) throw Error(file + ": /shear", "is not an object");
+  ShearCase c;
+  c.id = entry.id;
+  c.result_file = file;
+  c.mu = number_at(result, "/case/contact/mu", file, "");
+  c.seed = static_cast<long>(number_at(result, "/case/seed", file, ""));
+  c.s = shear_case_s(result, entry.parameters, file);
+  const json& parameters = entry.parameters;
+  if (parameters.contains("mu") &&
+      !(parameters["mu"].is_number() && std::abs(parameters["mu"].get<double>() - c.mu) < 1e-15))
+    throw Error(file + ": /case/contact/mu",
+                fmt::format("mu = {} differs from the campaign index's {}", c.mu, parameters["mu"].dump()));
+  if (parameters.contains("fidelity")) {
+    if (!parameters["fidelity"].is_string()) throw Error(file, "the campaign index's parameter fidelity is not a string");
+    c.fidelity = parameters["fidelity"].get<std::string>();
+  }
+  const std::string prefix = "/shear";
+  c.v_upp = number_at(shear, "/settings/v_upp", file, prefix);
+  c.pressure = number_at(shear, "/settings/pressure", file, prefix);
+  c.gap = number_at(shear, "/gap/mean", file, prefix);
+  c.inertial_number_bulk = number_at(shear, "/inertial_number/bulk/mean", file, prefix);
+  c.inertial_number_nominal = number_at(shear, "/inertial_number/nominal", file, prefix);
+  if (rate == RateChoice::bulk) {
+    c.inertial_number = c.inertial_number_bulk;
+    c.inertial_number_error = number_at(shear, "/inertial_number/bulk/error", file, prefix);
+  } else {
+    c.inertial_number = c.inertial_number_nominal;
+    c.inertial_number_error = 0.0;  // v_upp is set; the gap's spread is far below the points' size
+  }
+  c.mu_tilde = number_at(shear, "/mu/mean", file, prefix);
+  c.mu_tilde_error = number_at(shear, "/mu/error", file, prefix);
+  c.mu_tilde_bulk = number_at(shear, "/bulk/mu/mean", file, prefix);
+  c.mu_tilde_bulk_error = number_at(shear, "/bulk/mu/error", file, prefix);
+  c.steady = bool_at(shear, json::json_pointer("/steady_state/detected"), file, "/shear/steady_state/detected");
+  // Values a fit cannot use are damage, not data (a finished run always has them).
+  if (!(c.inertial_number > 0.0))
+    throw Error(file + ": /shear/inertial_number", fmt::format("I = {} is not positive", c.inertial_number));
+  if (!(c.mu_tilde_error > 0.0))
+    throw Error(file + ": /shear/mu/error",
+                fmt::format("{} is not positive (a block error of a finished run is)", c.mu_tilde_error));
+  if (!(c.mu_tilde > 0.0)) throw Error(file + ": /shear/mu/mean", fmt::format("mu~ = {} is not positive", c.mu_tilde));
+  if (c.inertial_number_error < 0.0 || c.mu_tilde_bulk_error < 0.0)
+    throw Error(file + ": /shear", "an error is negative");
+  return c;
+}
+
+std::tuple<double, int, std::string> series_key(double s, const std::string& fidelity) {
+  return {s, fidelity == "star" ? 1 : 0, fidelity};
+}
+
+std::string optional_number(bool present, double x, const char* format = "{:.6g}") {
+  return present ? fmt::format(fmt::runtime(format), x) : "";
+}
+
+}  // namespace
+
+ShearResults read_shear_results(const std::string& folder, RateChoice rate) {
+  const CampaignIndex index = read_campaign_index(folder);
+  ShearResults out;
+  out.folder = index.folder;
+  out.name = index.name;
+  for (const IndexedCase& entry : index.cases) {
+    if (!entry.finished) {
+      out.unfinished.push_back({entry.id, "not finished (no result.json)"});
+      continue;
+    }
+    const json result = read_json_file(entry.result_file);
+    if (!result.is_object()) throw Error(entry.result_file, "is not a JSON object");
+    const bool says_shear = result.contains("protocol") && result["protocol"] == "shear";
+    if (!result.contains("shear")) {
+      if (says_shear) throw Error(entry.result_file + ": /shear", "missing in a shear run's result");
+      ++out.other_cases;
+      continue;
+    }
+    out.cases.push_back(read_shear_case(entry, result, rate));
+  }
+  return out;
+}
+
+std::string rule_name(Mu0Rule rule) { return rule == Mu0Rule::no_curvature ? "no_curvature" : "linear_intercept"; }
+
+std::vector<RheologyGroup> fit_groups(const ShearResults& results, const superdem::RheologyOptions& options) {
+  std::map<std::tuple<double, int, std::string, double>, std::vector<const ShearCase*>> groups;
+  std::map<double, std::set<std::string>> fidelities;  // per s, the non-star fidelities
+  for (const ShearCase& c : results.cases) {
+    const auto [s, star, fid] = series_key(c.s, c.fidelity);
+    groups[{s, star, fid, c.mu}].push_back(&c);
+    if (c.fidelity != "star") fidelities[c.s].insert(c.fidelity);
+  }
+  std::vector<RheologyGroup> out;
+  for (auto& [key, points] : groups) {
+    const auto& [s, star, fid, mu] = key;
+    RheologyGroup g;
+    g.series = static_cast<int>(out.size());
+    g.s = s;
+    g.fidelity = fid;
+    g.mu = mu;
+    g.shape_label = shape_label(s, fid, fidelities[s].size() > 1);
+    g.label = g.shape_label + "; mu = " + format_number(mu);  // no comma: a CSV field
+    std::sort(points.begin(), points.end(), [](const ShearCase* a, const ShearCase* b) {
+      return std::tie(a->inertial_number, a->seed, a->id) < std::tie(b->inertial_number, b->seed, b->id);
+    });
+    g.points = points;
+    // The study's two rules (PHYSICS.md §6): frictionless data have no linear regime at small I.
+    g.rule = mu == 0.0 ? Mu0Rule::no_curvature : Mu0Rule::linear_intercept;
+    std::vector<RheologyPoint> data;
+    for (const ShearCase* c : points) data.push_back({c->inertial_number, c->mu_tilde, c->mu_tilde_error});
+    try {
+      g.fit = fit_rheology(data, g.rule, options);
+    } catch (const Error& e) {
+      // Too few points or no convergence: the group is drawn without its fit (header comment).
+      g.no_fit_reason = e.what();
+    }
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+std::string fits_csv(const std::vector<RheologyGroup>& groups) {
+  std::string csv =
+      "series,label,s,fidelity,mu,mu_plot,points,I_min,I_max,rule,mu0,mu0_err,d,d_err,alpha,alpha_err,chi2,"
+      "intercept_vs_lowest_mu,free_mu0,free_mu0_err,free_d,free_d_err,free_alpha,free_alpha_err,free_converged,"
+      "no_fit_reason\n";
+  for (const RheologyGroup& g : groups) {
+    const bool f = g.fit.has_value();
+    const RheologyFit fit = f ? *g.fit : RheologyFit{};
+    const bool linear = g.rule == Mu0Rule::linear_intercept;
+    std::string reason = g.no_fit_reason;
+    std::replace(reason.begin(), reason.end(), ',', ';');  // one CSV field
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.series,
+                       g.label, format_number(g.s), g.fidelity, format_number(g.mu),
+                       format_number(g.mu > 0.0 ? g.mu : 5e-4), g.points.size(),
+                       format_number(g.points.front()->inertial_number), format_number(g.points.back()->inertial_number),
+                       rule_name(g.rule), optional_number(f, fit.mu0, "{:.10g}"), optional_number(f, fit.mu0_error),
+                       optional_number(f, fit.d, "{:.10g}"), optional_number(f, fit.d_error),
+                       optional_number(f, fit.alpha, "{:.10g}"), optional_number(f, fit.alpha_error),
+                       optional_number(f, fit.chi2), optional_number(f && linear, fit.intercept_vs_lowest),
+                       optional_number(f && fit.free_converged, fit.free_mu0),
+                       optional_number(f && fit.free_converged, fit.free_mu0_error),
+                       optional_number(f && fit.free_converged, fit.free_d),
+                       optional_number(f && fit.free_converged, fit.free_d_error),
+                       optional_number(f && fit.free_converged, fit.free_alpha),
+                       optional_number(f && fit.free_converged, fit.free_alpha_error),
+                       f ? (fit.free_converged ? "1" : "0") : "", reason);
+  }
+  return csv;
+}
+
+int shape_point(double s) {
+  const double known[] = {2.0, 2.5, 3.0, 4.5, 6.0};
+  const int pt[] = {7, 5, 9, 11, 13};
+  for (int k = 0; k < 5; ++k)
+    if (std::abs(s - known[k]) < 1e-9) return pt[k];
+  return 15;
+}
+
+int shear_figure_main(int argc, char** argv, const std::string& figure, const std::string& description,
+                      const ShearFigureWriter& write) {
+  const std::string program = "superdem-" + figure;
+  CLI::App app{description, program};
+  std::string results_folder;
+  std::string out = "figures/" + figure;
+  bool no_plot = false;
+  ShearFigureOptions options;
+  std::string rate = "bulk";
+  app.add_option("RESULTS", results_folder, "a campaign's results folder (results/<campaign>)")->required();
+  app.add_option("-o,--output", out, "the figure's folder (created)")->capture_default_str();
+  app.add_flag("--no-plot", no_plot, "write the CSV and the gnuplot script, do not run gnuplot");
+  app.add_option("--rate", rate, "the shear rate of I: bulk (measured away from the walls) or nominal (v_upp/gap)")
+      ->check(CLI::IsMember({"bulk", "nominal"}))
+      ->capture_default_str();
+  app.add_option("--small-points", options.fit.small_points,
+                 "mu = 0: the points at smallest I whose log-log curvature mu~0 removes (at least 4)")
+      ->check(CLI::Range(4, 1000))
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  options.rate = rate == "nominal" ? RateChoice::nominal : RateChoice::bulk;
+  try {
+    const ShearResults results = read_shear_results(results_folder, options.rate);
+    if (results.cases.empty()) {
+      fmt::print(stderr, "{}: no data: no finished shear case in {} ({} other finished, {} unfinished)\n", program,
+                 results_folder, results.other_cases, results.unfinished.size());
+      return exit_no_data;
+    }
+    for (const SkippedCase& s : results.unfinished) fmt::print("{}: skipped case {}: {}\n", program, s.id, s.reason);
+    for (const ShearCase& c : results.cases)
+      if (!c.steady)
+        fmt::print("{}: case {}: steady state not detected (averaged after max_transient_strain); kept\n", program,
+                   c.id);
+    const std::vector<RheologyGroup> groups = fit_groups(results, options.fit);
+    for (const RheologyGroup& g : groups)
+      if (!g.fit) fmt::print("{}: {}: no fit: {}\n", program, g.label, g.no_fit_reason);
+    write(results, groups, out, !no_plot);
+    fmt::print("{}: {} shear cases in {} groups of campaign {} -> {}/\n", program, results.cases.size(), groups.size(),
+               results.name, out);
+    return 0;
+  } catch (const superdem::Error& e) {
+    fmt::print(stderr, "{}: error: {}\n", program, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "{}: internal error: {}\n", program, e.what());
+    return 3;
+  }
+}
+
+}  // namespace superdem::analysis
