@@ -3,7 +3,7 @@
 // docs/parallel.md computed from what was measured.
 //
 //   build-mpi/mpi_scaling [--ranks 1,2] [--scene s3-dense ...] [--repeats 3] [--no-lammps]
-//                         [--model-only FILE.json] [--json FILE.json]
+//                         [--model-only FILE.json] [--json FILE.json] [--pair-ceiling]
 //
 // Without --worker it is the driver: it starts itself under `mpirun -n R --oversubscribe` for
 // every rank count (one fresh job per count and repeat), runs LAMMPS' deck of the scene with
@@ -179,6 +179,25 @@ int run_argv(std::vector<std::string> args, const std::string& cwd = "") {
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+/// Runs several commands at once (fork + exec each, then wait for all).
+void run_argv_together(std::vector<std::vector<std::string>> commands) {
+  std::vector<pid_t> pids;
+  for (auto& args : commands) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+      setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+      std::vector<char*> argv;
+      for (std::string& x : args) argv.push_back(x.data());
+      argv.push_back(nullptr);
+      execvp(argv[0], argv.data());
+      _exit(127);
+    }
+    pids.push_back(pid);
+  }
+  for (pid_t pid : pids) waitpid(pid, nullptr, 0);
 }
 
 /// LAMMPS' loop rate on the scene's deck, as `superdem bench` runs it (skin 0.2, the decks').
@@ -378,7 +397,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> only;
   int repeats = 3;
   double scale = 1.0, latency = 1.5e-6, bandwidth = 1e10;
-  bool no_lammps = false, is_worker = false;
+  bool no_lammps = false, is_worker = false, pair_ceiling = false;
   std::string out, json_out, model_only;
   app.add_option("--ranks", rank_counts, "rank counts to time (each a fresh mpirun job)");
   app.add_option("--scene", only, "scenes (default: all)");
@@ -387,6 +406,9 @@ int main(int argc, char** argv) {
   app.add_option("--latency", latency, "model: network latency per message, s (default an InfiniBand-class 1.5 us)");
   app.add_option("--bandwidth", bandwidth, "model: bandwidth per rank, bytes/s (default 10 GB/s)");
   app.add_flag("--no-lammps", no_lammps, "do not run LAMMPS");
+  app.add_flag("--pair-ceiling", pair_ceiling,
+               "also time two independent 1-rank jobs at once: the rate each keeps over the solo rate is "
+               "what two cores of this machine give two processes, the ceiling of any 2-rank efficiency");
   app.add_flag("--worker", is_worker, "internal: time one scene under mpirun");
   app.add_option("--out", out, "internal: the worker's JSON");
   app.add_option("--json", json_out, "write every measurement and the model as JSON");
@@ -460,6 +482,33 @@ int main(int argc, char** argv) {
             lammps = median(l);
           }
           last["efficiency"] = efficiency;
+          if (pair_ceiling && ranks == 1) {
+            // Two copies of the one-rank job at once, no communication between them: whatever
+            // they lose against the solo rate (shared caches, memory bandwidth, the host's
+            // scheduling of two vCPUs, other tenants) a 2-rank run loses too.
+            std::vector<double> kept;
+            for (int r = 0; r < repeats; ++r) {
+              std::vector<std::string> files;
+              std::vector<std::vector<std::string>> commands;
+              for (int copy = 0; copy < 2; ++copy) {
+                files.push_back((work / fmt::format("{}_pair{}_{}.json", sc.name, copy, r)).string());
+                commands.push_back({"mpirun", "--oversubscribe", "-np", "1", self, "--worker", "--scene", sc.name,
+                                    "--scale", fmt::format("{}", scale), "--out", files.back()});
+              }
+              run_argv_together(commands);
+              double sum = 0;
+              for (const std::string& file : files) {
+                std::ifstream in(file);
+                if (!in) throw Error(file, "the worker wrote no result");
+                sum += nlohmann::json::parse(in)["steps_per_second"].get<double>();
+              }
+              kept.push_back(sum / (2.0 * rate));
+            }
+            last["pair_ceiling"] = median(kept);
+            last["pair_ceiling_all"] = kept;
+            fmt::print("# {}: two independent 1-rank jobs at once keep {:.1f}% of the solo rate each (median of {})\n",
+                       sc.name, 100.0 * median(kept), repeats);
+          }
           last["load_average_after"] = load_average();
           last["lammps_steps_per_second"] = lammps;
           const auto g = last["grid"];
