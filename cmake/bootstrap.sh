@@ -17,6 +17,7 @@ packages=(
   libosmesa6-dev libpng-dev gnuplot-nox
   libgtest-dev libgmock-dev libbenchmark-dev
   python3
+  slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do
