@@ -161,15 +161,20 @@ void write_fig2(const CampaignResults& results, const std::string& folder, bool 
       "set mxtics 10\n"
       "set offsets 0, 0, graph 0.06, graph 0.06\n"
       "set grid noxtics noytics\n"
-      "set key top right samplen 1.5 spacing 1.0 reverse Left\n"
+      // The legend sits along (a)'s bottom, two columns, in a band below 0.52 that (a)'s range
+      // opens under the data (jammed packings lie above phi = 0.53 at every mu); at the top
+      // right it covered the data.
+      "set key at graph 0.02, graph 0.02 left bottom maxrows 4 samplen 1.5 spacing 1.0 reverse Left\n"
       "do for [t in 'png svg'] {{\n"
       "  if (t eq 'png') {{\n{}  }} else {{\n{}  }}\n"
       "  set multiplot layout 2,1 margins 0.16,0.97,0.10,0.98 spacing 0,0.015\n"
       "  unset xlabel\n  {}"
       "  set ylabel '{{/Symbol f}}'\n"
-      "  set label 1 '(a)' at graph 0.04, graph 0.07\n"
+      "  set label 1 '(a)' at graph 0.04, graph 0.92\n"
+      "  set yrange [0.42:*]\n"
       "  plot \\\n{}"
       "  set key off\n"
+      "  set autoscale y\n"
       "  {}"
       "  set xlabel '{{/Symbol m}}'\n"
       "  set ylabel 'z'\n"

@@ -251,7 +251,11 @@ void write_fig3(const CampaignResults& results, const std::string& folder, bool 
             "  set xlabel '{/Symbol m}' offset 0,0.6 font small\n"
             "  set ylabel 'face-face fraction' offset 2.5,0 font small\n"
             "  set key off\n  unset label 1\n"
+            // Opaque: the g(r) curves run under the inset at large r.
+            "  set object 9 rectangle from graph -0.3, graph -0.45 to graph 1.03, graph 1.04 behind "
+            "fillcolor rgb 'white' fillstyle solid 1.0 noborder\n"
             "  plot \\\n" + ff_plot + "\n"
+            "  unset object 9\n"
             "  unset logscale x\n  set xtics auto font ''\n  set ytics auto font ''\n"
             "  set xrange [*:*]\n  set yrange [*:*]\n  set xlabel offset 0,0 font ''\n"
             "  set ylabel offset 0,0 font ''\n";

@@ -1,4 +1,4 @@
-# Sphere contacts per touching body pair (not in the study): made by superdem-fig3 from /tmp/figcamp/results/tiny_packings.
+# Sphere contacts per touching body pair (not in the study): made by superdem-fig3 from results/reduced_packing.
 set datafile separator ','
 set xlabel 'sphere contacts per body pair, k'
 set ylabel 'fraction of body pairs'
@@ -19,7 +19,13 @@ fs = 8
   }
   plot \
   'fig3_sphere_contacts.csv' skip 1 using ($1 == 0 ? $5 : 1/0):7 with linespoints lc rgb '#000000' pt 7 ps 0.9 dt 1 title 's = 2, {/Symbol m} = 0', \
-  'fig3_sphere_contacts.csv' skip 1 using ($1 == 2 ? $5 : 1/0):7 with linespoints lc rgb '#000000' pt 6 ps 0.9 dt 2 title 's = 2, {/Symbol m} = 1', \
-  'fig3_sphere_contacts.csv' skip 1 using ($1 == 3 ? $5 : 1/0):7 with linespoints lc rgb '#1b9e77' pt 7 ps 0.9 dt 1 title 's = 6, {/Symbol m} = 0', \
-  'fig3_sphere_contacts.csv' skip 1 using ($1 == 4 ? $5 : 1/0):7 with linespoints lc rgb '#1b9e77' pt 6 ps 0.9 dt 2 title 's = 6, {/Symbol m} = 1'
+  'fig3_sphere_contacts.csv' skip 1 using ($1 == 3 ? $5 : 1/0):7 with linespoints lc rgb '#000000' pt 6 ps 0.9 dt 2 title 's = 2, {/Symbol m} = 1', \
+  'fig3_sphere_contacts.csv' skip 1 using ($1 == 8 ? $5 : 1/0):7 with linespoints lc rgb '#d95f02' pt 7 ps 0.9 dt 1 title 's = 2.5, {/Symbol m} = 0', \
+  'fig3_sphere_contacts.csv' skip 1 using ($1 == 11 ? $5 : 1/0):7 with linespoints lc rgb '#d95f02' pt 6 ps 0.9 dt 2 title 's = 2.5, {/Symbol m} = 1', \
+  'fig3_sphere_contacts.csv' skip 1 using ($1 == 12 ? $5 : 1/0):7 with linespoints lc rgb '#7570b3' pt 7 ps 0.9 dt 1 title 's = 3, {/Symbol m} = 0', \
+  'fig3_sphere_contacts.csv' skip 1 using ($1 == 15 ? $5 : 1/0):7 with linespoints lc rgb '#7570b3' pt 6 ps 0.9 dt 2 title 's = 3, {/Symbol m} = 1', \
+  'fig3_sphere_contacts.csv' skip 1 using ($1 == 20 ? $5 : 1/0):7 with linespoints lc rgb '#e7298a' pt 7 ps 0.9 dt 1 title 's = 4.5, {/Symbol m} = 0', \
+  'fig3_sphere_contacts.csv' skip 1 using ($1 == 23 ? $5 : 1/0):7 with linespoints lc rgb '#e7298a' pt 6 ps 0.9 dt 2 title 's = 4.5, {/Symbol m} = 1', \
+  'fig3_sphere_contacts.csv' skip 1 using ($1 == 24 ? $5 : 1/0):7 with linespoints lc rgb '#1b9e77' pt 7 ps 0.9 dt 1 title 's = 6, {/Symbol m} = 0', \
+  'fig3_sphere_contacts.csv' skip 1 using ($1 == 27 ? $5 : 1/0):7 with linespoints lc rgb '#1b9e77' pt 6 ps 0.9 dt 2 title 's = 6, {/Symbol m} = 1'
 }
