@@ -492,7 +492,9 @@ int main(int argc, char** argv) {
               std::vector<std::vector<std::string>> commands;
               for (int copy = 0; copy < 2; ++copy) {
                 files.push_back((work / fmt::format("{}_pair{}_{}.json", sc.name, copy, r)).string());
-                commands.push_back({"mpirun", "--oversubscribe", "-np", "1", self, "--worker", "--scene", sc.name,
+                // --bind-to none: Open MPI binds a 1-rank job to core 0, so two of them would
+                // share one core (measured: 49% each).
+                commands.push_back({"mpirun", "--oversubscribe", "--bind-to", "none", "-np", "1", self, "--worker", "--scene", sc.name,
                                     "--scale", fmt::format("{}", scale), "--out", files.back()});
               }
               run_argv_together(commands);
