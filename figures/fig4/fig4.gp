@@ -1,4 +1,4 @@
-# Fig. 4 (PHYSICS.md 7.4): made by superdem-fig4 from results/shear_trial; rerun here with `gnuplot fig4.gp`.
+# Fig. 4 (PHYSICS.md 7.4): made by superdem-fig4 from results/reduced_shear_spheres; rerun here with `gnuplot fig4.gp`.
 # (a) mu~(I), lines: mu~ = mu~0 + d I^alpha per (s, mu) (fig4_fits.csv), open symbols at I = 0.16: mu~0.
 # (b) mu~/mu~0 - 1 of the mu = 0 groups, dashed: the study's 5 I^(1/2); inset: mu~ - mu~0, mu > 0.
 # Error bars: block errors of each run (mu~, and I in the bulk).
@@ -7,10 +7,12 @@ set datafile separator ','
 set logscale x
 set xrange [0.001:0.28800000000000003]
 set samples 400
-law0(x) = (x >= 0.002162254402591322 && x <= 0.070220710192357816) ? 0.13280666319381629 + 0.6333309819716304 * x**0.73604140804941565 : 1/0
-excess0(x) = (x >= 0.002162254402591322 && x <= 0.070220710192357816) ? 0.6333309819716304 * x**0.73604140804941565 : 1/0
-law1(x) = (x >= 0.0020721734441136465 && x <= 0.078332927940242297) ? 0.36919542120528648 + 5.5109293832648394 * x**1.7972001950562992 : 1/0
-excess1(x) = (x >= 0.0020721734441136465 && x <= 0.078332927940242297) ? 5.5109293832648394 * x**1.7972001950562992 : 1/0
+law1(x) = (x >= 0.0023836161004963117 && x <= 0.070056223899774894) ? 0.26929022139713821 + 0.27184964564275355 * x**0.79127237315818311 : 1/0
+excess1(x) = (x >= 0.0023836161004963117 && x <= 0.070056223899774894) ? 0.27184964564275355 * x**0.79127237315818311 : 1/0
+law2(x) = (x >= 0.0020721734441136465 && x <= 0.086305474954758973) ? 0.37115547915616981 + 0.71669996622905496 * x**1.0643387282925956 : 1/0
+excess2(x) = (x >= 0.0020721734441136465 && x <= 0.086305474954758973) ? 0.71669996622905496 * x**1.0643387282925956 : 1/0
+law3(x) = (x >= 0.002381524767675525 && x <= 0.068919291417763817) ? 0.37798888740217823 + 4.0240985134410572 * x**1.4700266881973663 : 1/0
+excess3(x) = (x >= 0.002381524767675525 && x <= 0.068919291417763817) ? 4.0240985134410572 * x**1.4700266881973663 : 1/0
 do for [t in 'png svg'] {
   if (t eq 'png') {
     set terminal pngcairo enhanced size 1020,1479 font 'DejaVu Sans,24' linewidth 3
@@ -41,14 +43,20 @@ fs = 8
   set label 1 '(a)' at graph 0.91, graph 0.9
   plot \
   'fig4.csv' skip 1 using ($1 == 0 ? $10 : 1/0):14:11:15 with xyerrorbars lc rgb '#000000' pt 7 ps 1.8 notitle, \
-  law0(x) with lines lc rgb '#000000' dt 1 notitle, \
-  'fig4_fits.csv' skip 1 using ($1 == 0 ? 0.16 : 1/0):11:12 with yerrorbars lc rgb '#000000' pt 6 ps 2.4 notitle, \
   'fig4.csv' skip 1 using ($1 == 1 ? $10 : 1/0):14:11:15 with xyerrorbars lc rgb '#000000' pt 7 ps 1.8 notitle, \
   law1(x) with lines lc rgb '#000000' dt 2 notitle, \
   'fig4_fits.csv' skip 1 using ($1 == 1 ? 0.16 : 1/0):11:12 with yerrorbars lc rgb '#000000' pt 6 ps 2.4 notitle, \
+  'fig4.csv' skip 1 using ($1 == 2 ? $10 : 1/0):14:11:15 with xyerrorbars lc rgb '#000000' pt 7 ps 1.8 notitle, \
+  law2(x) with lines lc rgb '#000000' dt 3 notitle, \
+  'fig4_fits.csv' skip 1 using ($1 == 2 ? 0.16 : 1/0):11:12 with yerrorbars lc rgb '#000000' pt 6 ps 2.4 notitle, \
+  'fig4.csv' skip 1 using ($1 == 3 ? $10 : 1/0):14:11:15 with xyerrorbars lc rgb '#000000' pt 7 ps 1.8 notitle, \
+  law3(x) with lines lc rgb '#000000' dt 4 notitle, \
+  'fig4_fits.csv' skip 1 using ($1 == 3 ? 0.16 : 1/0):11:12 with yerrorbars lc rgb '#000000' pt 6 ps 2.4 notitle, \
   keyentry with points lc rgb '#000000' pt 7 ps 1.8 title 's = 2', \
   keyentry with lines lc rgb '#000000' dt 1 title 'μ = 0', \
-  keyentry with lines lc rgb '#000000' dt 2 title 'μ = 0.5', \
+  keyentry with lines lc rgb '#000000' dt 2 title 'μ = 0.1', \
+  keyentry with lines lc rgb '#000000' dt 3 title 'μ = 0.5', \
+  keyentry with lines lc rgb '#000000' dt 4 title 'μ = 1', \
   keyentry with points lc rgb '#000000' pt 6 ps 2.4 title 'μ̃_0 (fit)'
   set tmargin at screen 0.545
   set bmargin at screen 0.085
@@ -62,8 +70,7 @@ fs = 8
   set key bottom right samplen 1.6 spacing 0.95 font small reverse Left width 0 maxrows 6
   set label 1 '(b)' at graph 0.04, graph 0.08
   plot \
-  'fig4.csv' skip 1 using ($1 == 0 && $19 > 0 ? $10 : 1/0):($1 == 0 && $19 > 0 ? $19 : 1/0):($1 == 0 && $19 > 0 ? $11 : 1/0):($1 == 0 && $19 > 0 ? $20 : 1/0) with xyerrorbars lc rgb '#000000' pt 7 ps 1.8 title 's = 2', \
-  5 * x**0.5 with lines lc rgb '#808080' dt 2 title '5 I^{1/2} (study)'
+  5 * x**0.5 with lines lc rgb '#808080' dt 2 title '5 I^{1/2} (study; no μ = 0 fit here)'
   # inset of (b): the frictional groups, mu~ - mu~0 (points <= 0 cannot be drawn on log axes)
   set lmargin at screen 0.31
   set rmargin at screen 0.60
@@ -81,6 +88,10 @@ fs = 8
   plot \
   'fig4.csv' skip 1 using ($1 == 1 && $21 > 0 ? $10 : 1/0):($1 == 1 && $21 > 0 ? $21 : 1/0):($1 == 1 && $21 > 0 ? $22 : 1/0) with yerrorbars lc rgb '#000000' pt 7 ps 1.2 notitle, \
   excess1(x) with lines lc rgb '#000000' dt 2 notitle, \
+  'fig4.csv' skip 1 using ($1 == 2 && $21 > 0 ? $10 : 1/0):($1 == 2 && $21 > 0 ? $21 : 1/0):($1 == 2 && $21 > 0 ? $22 : 1/0) with yerrorbars lc rgb '#000000' pt 7 ps 1.2 notitle, \
+  excess2(x) with lines lc rgb '#000000' dt 3 notitle, \
+  'fig4.csv' skip 1 using ($1 == 3 && $21 > 0 ? $10 : 1/0):($1 == 3 && $21 > 0 ? $21 : 1/0):($1 == 3 && $21 > 0 ? $22 : 1/0) with yerrorbars lc rgb '#000000' pt 7 ps 1.2 notitle, \
+  excess3(x) with lines lc rgb '#000000' dt 4 notitle, \
   1/0 notitle
   unset label 2
   unset object 1

@@ -1,4 +1,4 @@
-# Fig. 5 (PHYSICS.md 7.5): made by superdem-fig5 from results/shear_trial; rerun here with `gnuplot fig5.gp`.
+# Fig. 5 (PHYSICS.md 7.5): made by superdem-fig5 from results/reduced_shear_spheres; rerun here with `gnuplot fig5.gp`.
 # The fit parameters of mu~ = mu~0 + d I^alpha (fig5.csv) against mu; mu = 0 is drawn at 5e-4.
 # Error bars: the fits' resampling errors. Open symbols: the study's values (fig5_study.csv).
 set encoding utf8
@@ -32,7 +32,7 @@ fs = 8
   keyentry with points lc rgb '#000000' pt 6 ps 2.4 title 'study, refs.'
   set key off
   set logscale y
-  set yrange [0.2111:16.53]
+  set yrange [0.09062:12.07]
   set format y '%g'
   set ylabel 'd'
   set label 1 '(b)' at graph 0.93, graph 0.1
