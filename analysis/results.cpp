@@ -99,30 +99,14 @@ std::vector<double> numbers_at(const json& j, const std::string& pointer, const 
 CampaignResults read_campaign_results(const std::string& folder) {
   CampaignResults out;
   out.folder = folder;
-  const std::string index_file = (fs::path(folder) / "campaign.json").string();
-  if (!fs::exists(index_file))
-    throw Error(index_file, "not found: not a campaign's results folder (superdem campaign run writes it)");
-  const json index = read_json(index_file);
-  if (!index.is_object() || index.value("format", "") != "superdem-campaign-index")
-    throw Error(index_file + ": /format", "is not \"superdem-campaign-index\"");
-  if (!index.contains("campaign") || !index["campaign"].is_string())
-    throw Error(index_file + ": /campaign", "missing or not a string");
-  out.name = index["campaign"].get<std::string>();
-  if (!index.contains("cases") || !index["cases"].is_array())
-    throw Error(index_file + ": /cases", "missing or not an array");
-  const json& cases = index["cases"];
-  for (std::size_t k = 0; k < cases.size(); ++k) {
-    const std::string where = index_file + ": /cases/" + std::to_string(k);
-    const json& c = cases[k];
-    if (!c.is_object() || !c.contains("id") || !c["id"].is_string())
-      throw Error(where + "/id", "missing or not a string");
-    const std::string id = c["id"].get<std::string>();
-    if (!safe_id(id)) throw Error(where + "/id", "\"" + id + "\" is not a valid case id");
-    const json parameters = c.value("parameters", json::object());
-    if (!parameters.is_object()) throw Error(where + "/parameters", "is not an object");
-
-    const std::string file = (fs::path(folder) / id / "result.json").string();
-    if (!fs::exists(file)) {
+  const CampaignIndex index = read_campaign_index(folder);
+  out.name = index.name;
+  for (std::size_t k = 0; k < index.cases.size(); ++k) {
+    const std::string where = (fs::path(folder) / "campaign.json").string() + ": /cases/" + std::to_string(k);
+    const std::string& id = index.cases[k].id;
+    const json& parameters = index.cases[k].parameters;
+    const std::string& file = index.cases[k].result_file;
+    if (!index.cases[k].finished) {
       out.skipped.push_back({id, "not finished (no result.json)"});
       continue;
     }

@@ -164,7 +164,8 @@ int worker(const std::string& scene_name, double scale, const std::string& out) 
 // ---------------------------------------------------------------------------------------------
 // Driver.
 
-int run_argv(std::vector<std::string> args, const std::string& cwd = "") {
+/// Forks and runs `args` (looked up on PATH) in `cwd`, with Open MPI's permission to run as root.
+pid_t start_argv(std::vector<std::string> args, const std::string& cwd = "") {
   const pid_t pid = fork();
   if (pid == 0) {
     if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(127);
@@ -176,6 +177,11 @@ int run_argv(std::vector<std::string> args, const std::string& cwd = "") {
     execvp(argv[0], argv.data());
     _exit(127);
   }
+  return pid;
+}
+
+int run_argv(std::vector<std::string> args, const std::string& cwd = "") {
+  const pid_t pid = start_argv(std::move(args), cwd);
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
@@ -184,19 +190,7 @@ int run_argv(std::vector<std::string> args, const std::string& cwd = "") {
 /// Runs several commands at once (fork + exec each, then wait for all).
 void run_argv_together(std::vector<std::vector<std::string>> commands) {
   std::vector<pid_t> pids;
-  for (auto& args : commands) {
-    const pid_t pid = fork();
-    if (pid == 0) {
-      setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
-      setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-      std::vector<char*> argv;
-      for (std::string& x : args) argv.push_back(x.data());
-      argv.push_back(nullptr);
-      execvp(argv[0], argv.data());
-      _exit(127);
-    }
-    pids.push_back(pid);
-  }
+  for (auto& args : commands) pids.push_back(start_argv(std::move(args)));
   for (pid_t pid : pids) waitpid(pid, nullptr, 0);
 }
 
