@@ -39,15 +39,10 @@ class PlainDriver final : public RunDriver {
   std::int64_t steps_;
 };
 
-class PackingDriver final : public RunDriver {
+class PackingDriver final : public ProtocolDriver<PackingProtocol> {
  public:
-  explicit PackingDriver(const nlohmann::json& settings) : protocol_(read_packing_settings(settings, "/protocol")) {}
-  void advance(Engine& sim) override { protocol_.advance(sim); }
-  bool finished(const Engine&) const override { return protocol_.done(); }
-  std::string phase() const override { return protocol_.phase_name(); }
-  std::optional<double> fraction(const Engine&) const override { return protocol_.progress(); }
-  nlohmann::json state_json() const override { return protocol_.state_json(); }
-  void restore(const nlohmann::json& state) override { protocol_.restore(state); }
+  explicit PackingDriver(const nlohmann::json& settings)
+      : ProtocolDriver(PackingProtocol(read_packing_settings(settings, "/protocol"))) {}
   nlohmann::json result(const Engine& sim) const override {
     nlohmann::json j = measure_packing(sim);
     j["protocol"] = {{"settings", packing_settings_json(protocol_.settings())},
@@ -55,10 +50,6 @@ class PackingDriver final : public RunDriver {
                      {"audit", protocol_.audit_json()}};
     return j;
   }
-  bool final_snapshot() const override { return true; }
-
- private:
-  PackingProtocol protocol_;
 };
 
 }  // namespace

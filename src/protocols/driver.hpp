@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "dynamics/simulation.hpp"
 #include "io/case_config.hpp"
@@ -33,6 +34,25 @@ class RunDriver {
   virtual nlohmann::json result(const Engine& sim) const = 0;
   /// The final state is worth a snapshot with its contacts (for the renderer and analysis).
   virtual bool final_snapshot() const = 0;
+};
+
+/// The driver of a protocol object (packing, shear) with the protocols' common surface:
+/// advance(Engine&), done(), phase_name(), progress(), state_json(), restore(). Each protocol's
+/// driver adds only its result().
+template <class Protocol>
+class ProtocolDriver : public RunDriver {
+ public:
+  explicit ProtocolDriver(Protocol protocol) : protocol_(std::move(protocol)) {}
+  void advance(Engine& sim) override { protocol_.advance(sim); }
+  bool finished(const Engine&) const override { return protocol_.done(); }
+  std::string phase() const override { return protocol_.phase_name(); }
+  std::optional<double> fraction(const Engine&) const override { return protocol_.progress(); }
+  nlohmann::json state_json() const override { return protocol_.state_json(); }
+  void restore(const nlohmann::json& state) override { protocol_.restore(state); }
+  bool final_snapshot() const override { return true; }
+
+ protected:
+  Protocol protocol_;
 };
 
 /// The driver a case asks for.

@@ -630,20 +630,11 @@ nlohmann::json shear_settings_json(const ShearSettings& s) {
 
 namespace {
 
-class ShearDriver final : public RunDriver {
+class ShearDriver final : public ProtocolDriver<ShearProtocol> {
  public:
-  explicit ShearDriver(const nlohmann::json& settings) : protocol_(read_shear_settings(settings, "/protocol")) {}
-  void advance(Engine& sim) override { protocol_.advance(sim); }
-  bool finished(const Engine&) const override { return protocol_.done(); }
-  std::string phase() const override { return protocol_.phase_name(); }
-  std::optional<double> fraction(const Engine&) const override { return protocol_.progress(); }
-  nlohmann::json state_json() const override { return protocol_.state_json(); }
-  void restore(const nlohmann::json& state) override { protocol_.restore(state); }
+  explicit ShearDriver(const nlohmann::json& settings)
+      : ProtocolDriver(ShearProtocol(read_shear_settings(settings, "/protocol"))) {}
   nlohmann::json result(const Engine& sim) const override { return protocol_.result(sim); }
-  bool final_snapshot() const override { return true; }
-
- private:
-  ShearProtocol protocol_;
 };
 
 }  // namespace
