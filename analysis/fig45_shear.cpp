@@ -218,30 +218,22 @@ int shape_point(double s) {
 
 int shear_figure_main(int argc, char** argv, const std::string& figure, const std::string& description,
                       const ShearFigureWriter& write) {
-  const std::string program = "superdem-" + figure;
-  CLI::App app{description, program};
-  std::string results_folder;
-  std::string out = "figures/" + figure;
-  bool no_plot = false;
   ShearFigureOptions options;
   std::string rate = "bulk";
-  app.add_option("RESULTS", results_folder, "a campaign's results folder (results/<campaign>)")->required();
-  app.add_option("-o,--output", out, "the figure's folder (created)")->capture_default_str();
-  app.add_flag("--no-plot", no_plot, "write the CSV and the gnuplot script, do not run gnuplot");
-  app.add_option("--rate", rate, "the shear rate of I: bulk (measured away from the walls) or nominal (v_upp/gap)")
-      ->check(CLI::IsMember({"bulk", "nominal"}))
-      ->capture_default_str();
-  app.add_option("--small-points", options.fit.small_points,
-                 "mu = 0: the points at smallest I whose log-log curvature mu~0 removes (at least 4)")
-      ->check(CLI::Range(4, 1000))
-      ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  options.rate = rate == "nominal" ? RateChoice::nominal : RateChoice::bulk;
-  try {
+  auto add_options = [&](void* p) {
+    CLI::App& app = *static_cast<CLI::App*>(p);
+    app.add_option("--rate", rate, "the shear rate of I: bulk (measured away from the walls) or nominal (v_upp/gap)")
+        ->check(CLI::IsMember({"bulk", "nominal"}))
+        ->capture_default_str();
+    app.add_option("--small-points", options.fit.small_points,
+                   "mu = 0: the points at smallest I whose log-log curvature mu~0 removes (at least 4)")
+        ->check(CLI::Range(4, 1000))
+        ->capture_default_str();
+  };
+  return figure_command(argc, argv, figure, description, add_options,
+                        [&](const std::string& program, const std::string& results_folder, const std::string& out,
+                            bool plot) {
+    options.rate = rate == "nominal" ? RateChoice::nominal : RateChoice::bulk;
     const ShearResults results = read_shear_results(results_folder, options.rate);
     if (results.cases.empty()) {
       fmt::print(stderr, "{}: no data: no finished shear case in {} ({} other finished, {} unfinished)\n", program,
@@ -256,17 +248,11 @@ int shear_figure_main(int argc, char** argv, const std::string& figure, const st
     const std::vector<RheologyGroup> groups = fit_groups(results, options.fit);
     for (const RheologyGroup& g : groups)
       if (!g.fit) fmt::print("{}: {}: no fit: {}\n", program, g.label, g.no_fit_reason);
-    write(results, groups, out, !no_plot);
+    write(results, groups, out, plot);
     fmt::print("{}: {} shear cases in {} groups of campaign {} -> {}/\n", program, results.cases.size(), groups.size(),
                results.name, out);
     return 0;
-  } catch (const superdem::Error& e) {
-    fmt::print(stderr, "{}: error: {}\n", program, e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "{}: internal error: {}\n", program, e.what());
-    return 3;
-  }
+  });
 }
 
 }  // namespace superdem::analysis

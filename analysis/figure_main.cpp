@@ -10,8 +10,8 @@
 
 namespace superdem::analysis {
 
-int figure_main(int argc, char** argv, const std::string& figure, const std::string& description,
-                const FigureWriter& write, const std::function<void(void*)>& add_options) {
+int figure_command(int argc, char** argv, const std::string& figure, const std::string& description,
+                   const std::function<void(void*)>& add_options, const FigureBody& body) {
   const std::string program = "superdem-" + figure;
   CLI::App app{description, program};
   std::string results_folder;
@@ -28,17 +28,7 @@ int figure_main(int argc, char** argv, const std::string& figure, const std::str
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    const CampaignResults results = read_campaign_results(results_folder);
-    for (const SkippedCase& s : results.skipped)
-      fmt::print("{}: skipped case {}: {}\n", program, s.id, s.reason);
-    if (results.packings.empty()) {
-      fmt::print(stderr, "{}: no data: no finished packing case in {}\n", program, results_folder);
-      return exit_no_data;
-    }
-    write(results, out, !no_plot);
-    fmt::print("{}: {} packing cases of campaign {} -> {}/\n", program, results.packings.size(),
-               results.name, out);
-    return 0;
+    return body(program, results_folder, out, !no_plot);
   } catch (const superdem::Error& e) {
     fmt::print(stderr, "{}: error: {}\n", program, e.what());
     return 2;
@@ -46,6 +36,26 @@ int figure_main(int argc, char** argv, const std::string& figure, const std::str
     fmt::print(stderr, "{}: internal error: {}\n", program, e.what());
     return 3;
   }
+}
+
+int figure_main(int argc, char** argv, const std::string& figure, const std::string& description,
+                const FigureWriter& write, const std::function<void(void*)>& add_options) {
+  return figure_command(argc, argv, figure, description, add_options,
+                        [&](const std::string& program, const std::string& results_folder, const std::string& out,
+                            bool plot) {
+                          const CampaignResults results = read_campaign_results(results_folder);
+                          for (const SkippedCase& s : results.skipped)
+                            fmt::print("{}: skipped case {}: {}\n", program, s.id, s.reason);
+                          if (results.packings.empty()) {
+                            fmt::print(stderr, "{}: no data: no finished packing case in {}\n", program,
+                                       results_folder);
+                            return exit_no_data;
+                          }
+                          write(results, out, plot);
+                          fmt::print("{}: {} packing cases of campaign {} -> {}/\n", program,
+                                     results.packings.size(), results.name, out);
+                          return 0;
+                        });
 }
 
 }  // namespace superdem::analysis

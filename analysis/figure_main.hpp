@@ -19,4 +19,14 @@ using FigureWriter =
 int figure_main(int argc, char** argv, const std::string& figure, const std::string& description,
                 const FigureWriter& write, const std::function<void(void*)>& add_options = {});
 
+/// What a figure does once its command line is read: draw from `results` into `out`.
+using FigureBody = std::function<int(const std::string& program, const std::string& results,
+                                     const std::string& out, bool plot)>;
+
+/// The command of every figure binary: RESULTS, -o, --no-plot and `add_options`' own (it gets a
+/// CLI::App*), parsed; then `body`, with a superdem::Error as one line and exit 2 and any other
+/// exception as one line and exit 3. figure_main is this with the packing figures' body.
+int figure_command(int argc, char** argv, const std::string& figure, const std::string& description,
+                   const std::function<void(void*)>& add_options, const FigureBody& body);
+
 }  // namespace superdem::analysis
