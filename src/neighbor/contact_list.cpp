@@ -81,8 +81,15 @@ void ContactList::build_body_pairs(const SystemState& state, const std::vector<c
       next[b] = head[c];
       head[c] = b;
     }
+    // Pairs are (i, j > i): past the last owned slot every pair is a ghost pair, out of scope.
+    std::size_t end = n;
+    if (owned) {
+      end = 0;
+      for (std::size_t b = 0; b < n; ++b)
+        if ((*owned)[b]) end = b + 1;
+    }
     std::vector<int> neighbour_cells;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < end; ++i) {
       const Eigen::Vector3i ci = cell_of(bodies.position[i]);
       neighbour_cells.clear();
       for (int dz = -1; dz <= 1; ++dz)

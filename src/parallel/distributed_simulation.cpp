@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <fmt/format.h>
 #include <numeric>
 #include <tuple>
@@ -14,26 +15,8 @@ namespace superdem {
 
 namespace {
 
-// Message tags (exchange() also uses tag + 1 for sizes).
-constexpr int tag_ghosts = 10, tag_refresh = 20, tag_migration = 30;
-
-/// Doubles per ghost refresh: position (3), orientation (4), velocity (3), angular momentum (3).
-constexpr std::size_t refresh_doubles = 13;
-
 void check_mpi(int code, const char* what) {
   if (code != MPI_SUCCESS) throw Error("MPI", std::string(what) + " failed");
-}
-
-void truncate(Bodies& b, std::size_t n) {
-  b.id.resize(n);
-  b.shape.resize(n);
-  b.position.resize(n);
-  b.image.resize(n);
-  b.orientation.resize(n);
-  b.velocity.resize(n);
-  b.angular_momentum.resize(n);
-  b.force.resize(n);
-  b.torque.resize(n);
 }
 
 void copy_body(const Bodies& from, std::size_t k, Bodies& to) {
@@ -224,87 +207,6 @@ void DistributedSimulation::check_box() const {
   }
 }
 
-void DistributedSimulation::select_ghosts() {
-  truncate(state_.bodies, owned_);
-  const Bodies& bodies = state_.bodies;
-  const std::size_t n = neighbours_.size();
-  send_slots_.assign(n, {});
-  std::vector<Buffer> out(n);
-  // A small relative margin: a body owned by rounding a hair outside its sub-domain still sees
-  // every partner within r_i + r_j + skin (see decomposition.hpp).
-  const double width = ghost_width_ * (1.0 + 1e-9);
-  for (std::size_t b = 0; b < owned_; ++b)
-    for (std::size_t k = 0; k < n; ++k)
-      if (decomposition_.distance_to(state_.box, neighbours_[k], bodies.position[b]) <= width) {
-        send_slots_[k].push_back(static_cast<int>(b));
-        Packer p(out[k]);
-        p.put(bodies.id[b]);
-        p.put(bodies.shape[b]);
-        p.put(bodies.position[b]);
-        p.put(bodies.image[b]);
-        p.put(bodies.orientation[b]);
-        p.put(bodies.velocity[b]);
-        p.put(bodies.angular_momentum[b]);
-      }
-  const std::vector<Buffer> in = exchange(comm_, neighbours_, out, tag_ghosts, counters_.ghosts);
-  receive_first_.assign(n + 1, owned_);
-  for (std::size_t k = 0; k < n; ++k) {
-    receive_first_[k] = state_.bodies.size();
-    Unpacker u(in[k]);
-    while (!u.done()) {
-      const auto id = u.get<std::int64_t>();
-      const int shape = u.get<int>();
-      const Vec3 x = u.get_vec();
-      const Eigen::Vector3i image = u.get_image();
-      const Quat q = u.get_quat();
-      const Vec3 v = u.get_vec(), l = u.get_vec();
-      state_.bodies.add(id, shape, x, q, v, l);
-      state_.bodies.image.back() = image;
-    }
-  }
-  receive_first_[n] = state_.bodies.size();
-  owned_mask_.assign(state_.bodies.size(), 0);
-  std::fill(owned_mask_.begin(), owned_mask_.begin() + static_cast<std::ptrdiff_t>(owned_), 1);
-}
-
-void DistributedSimulation::pack_refresh(std::vector<Buffer>& out, std::vector<Buffer>& in) const {
-  const Bodies& bodies = state_.bodies;
-  const std::size_t n = neighbours_.size();
-  out.resize(n);
-  in.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    out[k].clear();
-    out[k].reserve(send_slots_[k].size() * refresh_doubles * sizeof(double));
-    Packer p(out[k]);
-    for (int b : send_slots_[k]) {
-      p.put(bodies.position[b]);
-      p.put(bodies.orientation[b]);
-      p.put(bodies.velocity[b]);
-      p.put(bodies.angular_momentum[b]);
-    }
-    in[k].resize((receive_first_[k + 1] - receive_first_[k]) * refresh_doubles * sizeof(double));
-  }
-}
-
-void DistributedSimulation::unpack_refresh(const std::vector<Buffer>& in, Bodies& target) const {
-  for (std::size_t k = 0; k < neighbours_.size(); ++k) {
-    Unpacker u(in[k]);
-    for (std::size_t b = receive_first_[k]; b < receive_first_[k + 1]; ++b) {
-      target.position[b] = u.get_vec();
-      target.orientation[b] = u.get_quat();
-      target.velocity[b] = u.get_vec();
-      target.angular_momentum[b] = u.get_vec();
-    }
-  }
-}
-
-void DistributedSimulation::refresh_ghosts(Bodies& target) const {
-  std::vector<Buffer> out, in;
-  pack_refresh(out, in);
-  exchange_sized(comm_, neighbours_, out, in, tag_refresh, counters_.refresh);
-  unpack_refresh(in, target);
-}
-
 void DistributedSimulation::migrate(std::vector<ContactSpring>& carried) {
   Bodies& bodies = state_.bodies;
   const int rank = decomposition_.rank();
@@ -322,11 +224,18 @@ void DistributedSimulation::migrate(std::vector<ContactSpring>& carried) {
     destination[b] = neighbour_index(owner);
     if (destination[b] < 0) lost = 1;
   }
-  int any_lost = 0;
-  check_mpi(MPI_Allreduce(&lost, &any_lost, 1, MPI_INT, MPI_MAX, comm_), "MPI_Allreduce");
-  if (any_lost)
+  // Every rank must learn it (they throw together): when every other rank is a neighbour the
+  // migration messages carry the flag, otherwise a collective does.
+  const bool flag_in_messages = n + 1 == static_cast<std::size_t>(decomposition_.ranks());
+  auto throw_lost = [] {
     throw Error("parallel", "a body moved past a whole sub-domain between two rebuilds (the ghost width invariant "
                             "failed)");
+  };
+  if (!flag_in_messages) {
+    int any_lost = 0;
+    check_mpi(MPI_Allreduce(&lost, &any_lost, 1, MPI_INT, MPI_MAX, comm_), "MPI_Allreduce");
+    if (any_lost) throw_lost();
+  }
   // Owned ids are sorted: slot by binary search.
   auto owned_slot = [&](std::int64_t id) -> int {
     const auto end = bodies.id.begin() + static_cast<std::ptrdiff_t>(owned_);
@@ -376,6 +285,7 @@ void DistributedSimulation::migrate(std::vector<ContactSpring>& carried) {
   std::vector<Buffer> out(n);
   for (std::size_t k = 0; k < n; ++k) {
     Packer p(out[k]);
+    p.put(static_cast<std::int32_t>(lost));
     p.put(body_count[k]);
     p.put(spring_count[k]);
     p.put(wall_count[k]);
@@ -384,6 +294,9 @@ void DistributedSimulation::migrate(std::vector<ContactSpring>& carried) {
     out[k].insert(out[k].end(), walls_out[k].begin(), walls_out[k].end());
   }
   const std::vector<Buffer> in = exchange(comm_, neighbours_, out, tag_migration, counters_.migration);
+  bool any_lost = lost != 0;
+  for (std::size_t k = 0; k < n; ++k) any_lost = any_lost || Unpacker(in[k]).get<std::int32_t>() != 0;
+  if (flag_in_messages && any_lost) throw_lost();
 
   // The bodies that stay and those that arrive, in id order.
   Bodies kept;
@@ -391,6 +304,7 @@ void DistributedSimulation::migrate(std::vector<ContactSpring>& carried) {
     if (destination[b] < 0) copy_body(bodies, b, kept);
   for (std::size_t k = 0; k < n; ++k) {
     Unpacker u(in[k]);
+    u.get<std::int32_t>();  // the flag, read above
     const auto nb = u.get<std::int64_t>(), ns = u.get<std::int64_t>(), nw = u.get<std::int64_t>();
     for (std::int64_t i = 0; i < nb; ++i) unpack_body(u, kept);
     for (std::int64_t i = 0; i < ns; ++i) carried.push_back(unpack_spring(u));
@@ -413,6 +327,7 @@ void DistributedSimulation::migrate(std::vector<ContactSpring>& carried) {
 }
 
 void DistributedSimulation::mark_built() {
+  agree_listed_ghosts();
   const Bodies& bodies = state_.bodies;
   // The ghosts' contact spheres the new list refers to: the only ones a step must move.
   const int first_ghost_sphere = frames_.first[owned_];
@@ -456,31 +371,50 @@ void DistributedSimulation::step(bool measure) {
 
   // 4: the rebuild vote (the largest displacement over all ranks) and the ghost refresh travel
   // together, while the owned bodies' sphere frames are computed; a refresh that a rebuild then
-  // makes useless costs one message per neighbour.
-  double global_largest = 0.0;
+  // makes useless costs one message per neighbour. Every refresh message leads with its
+  // sender's vote, so when every other rank is a neighbour (2 ranks, small grids) the
+  // messages are the vote and no collective is needed; otherwise a non-blocking allreduce.
+  const bool vote_by_refresh = neighbours_.size() + 1 == static_cast<std::size_t>(ranks());
+  double global_largest = local_largest;
   MPI_Request vote = MPI_REQUEST_NULL;
-  check_mpi(MPI_Iallreduce(&local_largest, &global_largest, 1, MPI_DOUBLE, MPI_MAX, comm_, &vote), "MPI_Iallreduce");
-  pack_refresh(refresh_out_, refresh_in_);
+  if (!vote_by_refresh)
+    check_mpi(MPI_Iallreduce(&local_largest, &global_largest, 1, MPI_DOUBLE, MPI_MAX, comm_, &vote),
+              "MPI_Iallreduce");
+  pack_refresh(listed_send_, listed_receive_, local_largest, refresh_out_, refresh_in_);
   PendingExchange pending;
   pending.start(comm_, neighbours_, refresh_out_, refresh_in_, tag_refresh, counters_.refresh);
-  seconds_since(mark);
-  frames_.update(state_, 0, owned_);                                 // 5 (owned)
+  counters_.pack_seconds += seconds_since(mark);
+  // 5 (owned), in chunks with a progress poll between them: above the eager limit a message
+  // moves only inside MPI calls (see mpi_session.hpp), so without the polls the refresh and the
+  // vote would start moving only when this rank waits for them.
+  constexpr std::size_t chunk = 32;
+  bool arrived = false;
+  int voted = vote_by_refresh ? 1 : 0;
+  for (std::size_t begin = 0; begin < owned_; begin += chunk) {
+    frames_.update(state_, begin, std::min(owned_, begin + chunk));
+    if (!arrived) arrived = pending.test();
+    if (!voted) check_mpi(MPI_Test(&vote, &voted, MPI_STATUS_IGNORE), "MPI_Test");
+  }
   counters_.frames_seconds += seconds_since(mark);
   pending.finish(counters_.refresh);  // counts its own wait
   seconds_since(mark);
-  check_mpi(MPI_Wait(&vote, MPI_STATUS_IGNORE), "MPI_Wait");
-  ++counters_.collective.calls;
-  ++counters_.collective.messages;
-  counters_.collective.bytes += sizeof(double);
-  counters_.collective.seconds += seconds_since(mark);
-  unpack_refresh(refresh_in_, bodies);
+  if (!vote_by_refresh) {
+    check_mpi(MPI_Wait(&vote, MPI_STATUS_IGNORE), "MPI_Wait");
+    ++counters_.collective.calls;
+    ++counters_.collective.messages;
+    counters_.collective.bytes += sizeof(double);
+    counters_.collective.seconds += seconds_since(mark);
+  }
+  const double neighbours_largest = unpack_refresh(listed_receive_, refresh_in_, bodies);
+  if (vote_by_refresh) global_largest = std::max(local_largest, neighbours_largest);
+  counters_.pack_seconds += seconds_since(mark);
   const double box_change = (state_.box.length - built_length_).cwiseAbs().maxCoeff() +
                             std::abs(state_.box.tilt_xy - built_tilt_);
   if (2.0 * global_largest + box_change > settings_.skin) {
     std::vector<ContactSpring> carried = list_.touching_springs(state_, frames_, state_.step);
     migrate(carried);
     select_ghosts();
-    seconds_since(mark);  // communication is counted by its own counters
+    counters_.migrate_seconds += seconds_since(mark);
     frames_.layout(state_);
     frames_.update(state_);                                          // 5 (all, new layout)
     counters_.frames_seconds += seconds_since(mark);

@@ -50,6 +50,9 @@ struct DistributedCounters {
   /// Wall time of this rank's compute phases, in seconds (for the performance model): the
   /// kicks and drift, the sphere frames, the list builds, the force pass.
   double integrate_seconds = 0, frames_seconds = 0, build_seconds = 0, force_seconds = 0;
+  /// And the rest of the step: packing and unpacking the refresh, and the rebuild's migration
+  /// and ghost selection (their messages included; those also count in `migration`, `ghosts`).
+  double pack_seconds = 0, migrate_seconds = 0;
 };
 
 class DistributedSimulation : public Engine {
@@ -107,6 +110,12 @@ class DistributedSimulation : public Engine {
   /// Ghosts' contact spheres, and those of them the list refers to (the ones a step moves).
   std::size_t ghost_contact_spheres() const { return frames_.offset.size() - static_cast<std::size_t>(frames_.first[owned_]); }
   std::size_t ghost_spheres_in_list() const { return ghost_spheres_.size(); }
+  /// Ghosts the list refers to (refreshed every step).
+  std::size_t listed_ghosts() const {
+    std::size_t n = 0;
+    for (const auto& r : listed_receive_) n += r.size();
+    return n;
+  }
   const DistributedCounters& counters() const { return counters_; }
   int rank() const { return decomposition_.rank(); }
   int ranks() const { return decomposition_.ranks(); }
@@ -115,15 +124,25 @@ class DistributedSimulation : public Engine {
  private:
   void check_box() const;
   void select_ghosts();
-  void pack_refresh(std::vector<Buffer>& out, std::vector<Buffer>& in) const;
-  void unpack_refresh(const std::vector<Buffer>& in, Bodies& target) const;
-  void refresh_ghosts(Bodies& target) const;  ///< writes the ghost slots of `target`
+  using SlotLists = std::vector<std::vector<int>>;  ///< per neighbour
+  /// A refresh message: the sender's rebuild vote, then 13 doubles per ghost.
+  void pack_refresh(const SlotLists& send, const SlotLists& receive, double vote, std::vector<Buffer>& out,
+                    std::vector<Buffer>& in) const;
+  /// Returns the largest vote received.
+  double unpack_refresh(const SlotLists& receive, const std::vector<Buffer>& in, Bodies& target) const;
+  void refresh_ghosts(Bodies& target) const;  ///< writes every ghost slot of `target`
+  void agree_listed_ghosts();
   void migrate(std::vector<ContactSpring>& carried);
   void mark_built();
   double largest_displacement() const;
   void add_body_forces();
   ContactTotals evaluate_unchanged(std::vector<ContactRecord>* records) const;
   ContactTotals reduce(const ContactTotals& local) const;
+
+  // Message tags (exchange() also uses tag + 1 for sizes).
+  static constexpr int tag_ghosts = 10, tag_refresh = 20, tag_migration = 30, tag_listed = 40;
+  /// Doubles per ghost refresh: position (3), orientation (4), velocity (3), angular momentum (3).
+  static constexpr std::size_t refresh_doubles = 13;
 
   MPI_Comm comm_;
   SimulationSettings settings_;
@@ -136,8 +155,13 @@ class DistributedSimulation : public Engine {
   SystemState state_;     ///< owned [0, owned_), ghosts after; history fields stay empty
   std::size_t owned_ = 0;
   std::vector<char> owned_mask_;                 ///< per slot
-  std::vector<std::vector<int>> send_slots_;     ///< per neighbour: owned slots it holds as ghosts
+  SlotLists send_slots_;                         ///< per neighbour: owned slots it holds as ghosts
   std::vector<std::size_t> receive_first_;       ///< per neighbour: first ghost slot (size n + 1)
+  SlotLists receive_slots_;                      ///< per neighbour: its ghost slots, in order
+  /// Per neighbour, between rebuilds: the owned slots whose ghosts its list refers to, and this
+  /// rank's ghost slots that the list refers to (the only ones a step refreshes; the others
+  /// are needed only by the next rebuild, which sends them again).
+  SlotLists listed_send_, listed_receive_;
   std::vector<Buffer> refresh_out_, refresh_in_; ///< kept between steps: no allocation per step
   std::vector<int> ghost_spheres_;               ///< ghosts' contact spheres in the list (sorted)
 

@@ -12,10 +12,15 @@ bool launched_by_mpirun() {
   return false;
 }
 
+void tune_mpi_transport() {
+  ::setenv("OMPI_MCA_btl_vader_eager_limit", "32768", /*overwrite=*/0);
+}
+
 MpiSession::MpiSession(int* argc, char*** argv) {
   int initialised = 0;
   MPI_Initialized(&initialised);
   if (!initialised) {
+    tune_mpi_transport();
     if (MPI_Init(argc, argv) != MPI_SUCCESS) throw Error("MPI", "MPI_Init failed");
     finalize_ = true;
   }

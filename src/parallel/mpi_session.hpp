@@ -12,6 +12,16 @@ namespace superdem {
 /// True when this process was started by mpirun/mpiexec (Open MPI or MPICH/PMI environment).
 bool launched_by_mpirun();
 
+/// Call before MPI_Init (MpiSession does): transport settings the engine's messages need, set
+/// only where the user has not set them. Open MPI's shared-memory transport (vader) sends
+/// messages up to its eager limit, 4 KiB by default, at once, and larger ones by rendezvous,
+/// which moves only inside MPI calls on both sides; a ghost refresh is 104 bytes per ghost, so
+/// from about 40 ghosts per neighbour up it would wait a round trip every step. Raising the
+/// limit to the transport's fragment size (32 KiB) took the 2-rank efficiency of the dilute
+/// 512-clump scene from 78% to 84% (docs/parallel.md). The environment variable is Open MPI's
+/// own (OMPI_MCA_btl_vader_eager_limit); other MPIs ignore it.
+void tune_mpi_transport();
+
 class MpiSession {
  public:
   MpiSession(int* argc, char*** argv);

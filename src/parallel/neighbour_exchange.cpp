@@ -35,6 +35,12 @@ void PendingExchange::finish(CommCounters& counters) {
   counters.seconds += MPI_Wtime() - start;
 }
 
+bool PendingExchange::test() {
+  int done = 0;
+  check(MPI_Testall(static_cast<int>(requests_.size()), requests_.data(), &done, MPI_STATUSES_IGNORE), "MPI_Testall");
+  return done != 0;
+}
+
 void exchange_sized(MPI_Comm comm, const std::vector<int>& neighbours, const std::vector<Buffer>& out,
                     std::vector<Buffer>& in, int tag, CommCounters& counters) {
   PendingExchange pending;

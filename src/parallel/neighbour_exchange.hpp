@@ -42,6 +42,10 @@ class PendingExchange {
   void start(MPI_Comm comm, const std::vector<int>& neighbours, const std::vector<Buffer>& out,
              std::vector<Buffer>& in, int tag, CommCounters& counters);
   void finish(CommCounters& counters);
+  /// Lets MPI progress the messages (MPI_Testall) without waiting: a message above the eager
+  /// limit moves only inside MPI calls, so a long computation between start() and finish()
+  /// should call this now and then. True when every message has arrived.
+  bool test();
 
  private:
   std::vector<MPI_Request> requests_;

@@ -2,8 +2,10 @@
 // collective); only rank 0 prints, and the exit code is the worst over the ranks.
 #include <gtest/gtest.h>
 #include "parallel/mpi.hpp"
+#include "parallel/mpi_session.hpp"
 
 int main(int argc, char** argv) {
+  superdem::tune_mpi_transport();  // as every command does
   MPI_Init(&argc, &argv);
   ::testing::InitGoogleTest(&argc, argv);
   int rank = 0;

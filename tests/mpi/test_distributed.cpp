@@ -131,6 +131,33 @@ TEST(Distributed, DriftingDensePackingMatchesSerialBitForBit) {
                 static_cast<long long>(parallel.counters().rebuilds));
 }
 
+// The same drifting packing on a chain of sub-domains along z (grid 1 x 1 x ranks): on 4 ranks
+// a rank's neighbours are not all the other ranks, so the rebuild vote and the lost-body check
+// take their collectives (on 2 ranks they travel in the neighbour messages). Between rebuilds
+// only the ghosts the list refers to are refreshed; a stale one would change the bits.
+TEST(Distributed, ChainOfSubDomainsVotesByCollectiveAndMatchesSerial) {
+  const SystemState start = anchor_state("bodies_s3.dense.txt", "superball_s3", Vec3(20.0, 14.0, 8.0), Vec3(0.7, 0.7, 0.7));
+  const SimulationSettings settings = frictional();
+  Simulation serial(start, settings);
+  DistributedSimulation parallel(start, settings, MPI_COMM_WORLD, {1, 1, ranks()});
+  if (ranks() == 4) {
+    EXPECT_EQ(parallel.neighbours().size(), 2u) << "a chain: two neighbours, not every rank";
+  }
+  serial.run(150);
+  parallel.run(150);
+  const SystemState got = parallel.snapshot();
+  const SystemState want = serial.snapshot();
+  ASSERT_TRUE(all_ranks(state_hash(got) == state_hash(want)));
+  expect_same_state(got, want);
+  EXPECT_GT(parallel.counters().rebuilds, 3);
+  if (ranks() > 1) {
+    EXPECT_GT(sum_over_ranks(parallel.counters().migrated), 0);  // the drift along z carries bodies across the cuts
+    // Fewer ghosts are refreshed than held: only those in the list.
+    EXPECT_LE(parallel.listed_ghosts(), parallel.ghost_count());
+    EXPECT_GT(sum_over_ranks(static_cast<std::int64_t>(parallel.listed_ghosts())), 0);
+  }
+}
+
 // One 229-sphere s = 6 clump whose spheres straddle the periodic x boundary and the y split,
 // hence (on 2 x 2 ranks) four sub-domains, pressed face to face by four neighbours that slide
 // along z: frictional contacts whose springs build up while the clump's centre crosses the

@@ -28,6 +28,7 @@
 #include "io/error.hpp"
 #include "io/shape_file.hpp"
 #include "parallel/distributed_simulation.hpp"
+#include "parallel/mpi_session.hpp"
 
 using namespace superdem;
 
@@ -85,7 +86,8 @@ SystemState scene_state(const Scene& sc) {
 // ---------------------------------------------------------------------------------------------
 // Worker: one scene on the ranks of this job.
 
-int worker(const std::string& scene_name, double scale, const std::string& out) {
+int worker(const std::string& scene_name, double scale, double skin, const std::string& out) {
+  tune_mpi_transport();  // as every command does (src/parallel/mpi_session.hpp)
   MPI_Init(nullptr, nullptr);
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -93,7 +95,7 @@ int worker(const std::string& scene_name, double scale, const std::string& out) 
   const Scene& sc = find_scene(scene_name);
   SimulationSettings settings;
   settings.dt = 1e-4;
-  settings.skin = 0.02;
+  settings.skin = skin;
   settings.contact.mu = 0.5;
   settings.contact.lever_arm = LeverArm::sphere_radius;  // the decks' physics, as `superdem bench`
   const SystemState start = scene_state(sc);
@@ -127,7 +129,10 @@ int worker(const std::string& scene_name, double scale, const std::string& out) 
                                     c.force_seconds - before.force_seconds,
                                     static_cast<double>(sim.neighbours().size()),
                                     static_cast<double>(sim.ghost_contact_spheres()),
-                                    static_cast<double>(sim.ghost_spheres_in_list())};
+                                    static_cast<double>(sim.ghost_spheres_in_list()),
+                                    c.pack_seconds - before.pack_seconds,
+                                    c.migrate_seconds - before.migrate_seconds,
+                                    static_cast<double>(sim.listed_ghosts())};
   std::vector<double> all(mine.size() * size);
   MPI_Gather(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, all.data(), static_cast<int>(mine.size()),
              MPI_DOUBLE, 0, MPI_COMM_WORLD);
@@ -136,7 +141,8 @@ int worker(const std::string& scene_name, double scale, const std::string& out) 
     const char* names[] = {"owned", "ghosts", "candidates", "refresh_bytes", "refresh_messages", "refresh_calls",
                            "refresh_seconds", "rebuild_bytes", "rebuild_messages", "rebuild_comm_seconds",
                            "collective_seconds", "rebuilds", "integrate_seconds", "frames_seconds", "build_seconds",
-                           "force_seconds", "neighbours", "ghost_contact_spheres", "ghost_spheres_in_list"};
+                           "force_seconds", "neighbours", "ghost_contact_spheres", "ghost_spheres_in_list",
+                           "pack_seconds", "migrate_seconds", "listed_ghosts"};
     for (int r = 0; r < size; ++r) {
       nlohmann::json j;
       for (std::size_t k = 0; k < mine.size(); ++k) j[names[k]] = all[r * mine.size() + k];
@@ -272,9 +278,11 @@ Busiest busiest_rank(const ModelInputs& in, const std::array<int, 3>& grid, cons
     const double compute = (own + in.ghost_cost * ghosts) * in.seconds_per_body_step;
     const double bytes = ghosts * (in.refresh_bytes_per_ghost + in.rebuild_bytes_per_ghost / in.rebuild_interval);
     // Per step: the refresh (one message per neighbour each way, concurrent), its bytes, the
-    // rebuild vote (an allreduce, 2 log2 P latencies) and the rebuilds' two exchanges amortised.
+    // rebuild vote (an allreduce, 2 log2 P latencies, at these rank counts: not every rank is a
+    // neighbour) and the rebuilds' messages amortised (migration and ghosts with their sizes,
+    // 2 each, and the listed-ghost flags, 1: 5 per neighbour).
     const double comm = neighbours * latency + bytes / bandwidth + 2.0 * std::log2(ranks) * latency +
-                        4.0 * neighbours * latency / in.rebuild_interval;
+                        5.0 * neighbours * latency / in.rebuild_interval;
     if (compute + comm > worst.seconds) {
       worst.seconds = compute + comm;
       worst.bytes = bytes;
@@ -390,13 +398,14 @@ int main(int argc, char** argv) {
   std::vector<int> rank_counts = {1, 2};
   std::vector<std::string> only;
   int repeats = 3;
-  double scale = 1.0, latency = 1.5e-6, bandwidth = 1e10;
+  double scale = 1.0, skin = 0.02, latency = 1.5e-6, bandwidth = 1e10;
   bool no_lammps = false, is_worker = false, pair_ceiling = false;
   std::string out, json_out, model_only;
   app.add_option("--ranks", rank_counts, "rank counts to time (each a fresh mpirun job)");
   app.add_option("--scene", only, "scenes (default: all)");
   app.add_option("--repeats", repeats, "jobs per rank count (median)")->check(CLI::Range(1, 99));
   app.add_option("--scale", scale, "multiply the scenes' step counts");
+  app.add_option("--skin", skin, "superdem's Verlet skin (default 0.02, the bench's)")->check(CLI::Range(1e-4, 2.0));
   app.add_option("--latency", latency, "model: network latency per message, s (default an InfiniBand-class 1.5 us)");
   app.add_option("--bandwidth", bandwidth, "model: bandwidth per rank, bytes/s (default 10 GB/s)");
   app.add_flag("--no-lammps", no_lammps, "do not run LAMMPS");
@@ -413,7 +422,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    if (is_worker) return worker(only.at(0), scale, out);
+    if (is_worker) return worker(only.at(0), scale, skin, out);
 
     nlohmann::json report = {{"runs", nlohmann::json::array()}};
     if (!model_only.empty()) {
@@ -436,7 +445,7 @@ int main(int argc, char** argv) {
           for (int r = 0; r < repeats; ++r) {
             const std::string file = (work / fmt::format("{}_{}_{}.json", sc.name, ranks, r)).string();
             run_argv({"mpirun", "--oversubscribe", "-np", std::to_string(ranks), self, "--worker", "--scene", sc.name,
-                      "--scale", fmt::format("{}", scale), "--out", file});
+                      "--scale", fmt::format("{}", scale), "--skin", fmt::format("{}", skin), "--out", file});
             std::ifstream in(file);
             if (!in) throw Error(file, "the worker wrote no result");
             last = nlohmann::json::parse(in);
@@ -489,7 +498,7 @@ int main(int argc, char** argv) {
                 // --bind-to none: Open MPI binds a 1-rank job to core 0, so two of them would
                 // share one core (measured: 49% each).
                 commands.push_back({"mpirun", "--oversubscribe", "--bind-to", "none", "-np", "1", self, "--worker", "--scene", sc.name,
-                                    "--scale", fmt::format("{}", scale), "--out", files.back()});
+                                    "--scale", fmt::format("{}", scale), "--skin", fmt::format("{}", skin), "--out", files.back()});
               }
               run_argv_together(commands);
               double sum = 0;

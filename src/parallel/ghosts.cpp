@@ -1,0 +1,157 @@
+// The ghosts of DistributedSimulation: choosing them at rebuilds, agreeing which of them the
+// lists use, and refreshing those every step (distributed_simulation.hpp, docs/parallel.md).
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+#include "parallel/distributed_simulation.hpp"
+
+namespace superdem {
+
+namespace {
+
+/// Keeps the first n bodies (the owned ones).
+void truncate(Bodies& b, std::size_t n) {
+  b.id.resize(n);
+  b.shape.resize(n);
+  b.position.resize(n);
+  b.image.resize(n);
+  b.orientation.resize(n);
+  b.velocity.resize(n);
+  b.angular_momentum.resize(n);
+  b.force.resize(n);
+  b.torque.resize(n);
+}
+
+}  // namespace
+
+void DistributedSimulation::select_ghosts() {
+  truncate(state_.bodies, owned_);
+  const Bodies& bodies = state_.bodies;
+  const std::size_t n = neighbours_.size();
+  send_slots_.assign(n, {});
+  std::vector<Buffer> out(n);
+  // A small relative margin: a body owned by rounding a hair outside its sub-domain still sees
+  // every partner within r_i + r_j + skin (see decomposition.hpp).
+  const double width = ghost_width_ * (1.0 + 1e-9);
+  for (std::size_t b = 0; b < owned_; ++b)
+    for (std::size_t k = 0; k < n; ++k)
+      if (decomposition_.distance_to(state_.box, neighbours_[k], bodies.position[b]) <= width) {
+        send_slots_[k].push_back(static_cast<int>(b));
+        Packer p(out[k]);
+        p.put(bodies.id[b]);
+        p.put(bodies.shape[b]);
+        p.put(bodies.position[b]);
+        p.put(bodies.image[b]);
+        p.put(bodies.orientation[b]);
+        p.put(bodies.velocity[b]);
+        p.put(bodies.angular_momentum[b]);
+      }
+  const std::vector<Buffer> in = exchange(comm_, neighbours_, out, tag_ghosts, counters_.ghosts);
+  receive_first_.assign(n + 1, owned_);
+  for (std::size_t k = 0; k < n; ++k) {
+    receive_first_[k] = state_.bodies.size();
+    Unpacker u(in[k]);
+    while (!u.done()) {
+      const auto id = u.get<std::int64_t>();
+      const int shape = u.get<int>();
+      const Vec3 x = u.get_vec();
+      const Eigen::Vector3i image = u.get_image();
+      const Quat q = u.get_quat();
+      const Vec3 v = u.get_vec(), l = u.get_vec();
+      state_.bodies.add(id, shape, x, q, v, l);
+      state_.bodies.image.back() = image;
+    }
+  }
+  receive_first_[n] = state_.bodies.size();
+  receive_slots_.assign(n, {});
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t b = receive_first_[k]; b < receive_first_[k + 1]; ++b) receive_slots_[k].push_back(static_cast<int>(b));
+  owned_mask_.assign(state_.bodies.size(), 0);
+  std::fill(owned_mask_.begin(), owned_mask_.begin() + static_cast<std::ptrdiff_t>(owned_), 1);
+}
+
+void DistributedSimulation::pack_refresh(const SlotLists& send, const SlotLists& receive, double vote,
+                                         std::vector<Buffer>& out, std::vector<Buffer>& in) const {
+  // Every step: sized once, then written in place (a Packer's growth per value cost 8% of a
+  // dilute step, measured with perf).
+  const Bodies& bodies = state_.bodies;
+  const std::size_t n = neighbours_.size();
+  out.resize(n);
+  in.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    out[k].resize((1 + send[k].size() * refresh_doubles) * sizeof(double));
+    char* at = out[k].data();
+    std::memcpy(at, &vote, sizeof(double));  // this rank's rebuild vote leads every message
+    at += sizeof(double);
+    for (int b : send[k]) {
+      const std::array<double, refresh_doubles> v = {
+          bodies.position[b].x(),         bodies.position[b].y(),         bodies.position[b].z(),
+          bodies.orientation[b].w(),      bodies.orientation[b].x(),      bodies.orientation[b].y(),
+          bodies.orientation[b].z(),      bodies.velocity[b].x(),         bodies.velocity[b].y(),
+          bodies.velocity[b].z(),         bodies.angular_momentum[b].x(), bodies.angular_momentum[b].y(),
+          bodies.angular_momentum[b].z()};
+      std::memcpy(at, v.data(), sizeof(v));
+      at += sizeof(v);
+    }
+    in[k].resize((1 + receive[k].size() * refresh_doubles) * sizeof(double));
+  }
+}
+
+double DistributedSimulation::unpack_refresh(const SlotLists& receive, const std::vector<Buffer>& in,
+                                             Bodies& target) const {
+  double largest_vote = 0.0;
+  for (std::size_t k = 0; k < neighbours_.size(); ++k) {
+    const char* at = in[k].data();
+    double vote = 0.0;
+    std::memcpy(&vote, at, sizeof(double));
+    largest_vote = std::max(largest_vote, vote);
+    at += sizeof(double);
+    for (const int b : receive[k]) {
+      std::array<double, refresh_doubles> v;
+      std::memcpy(v.data(), at, sizeof(v));
+      at += sizeof(v);
+      target.position[b] = Vec3(v[0], v[1], v[2]);
+      target.orientation[b] = Quat(v[3], v[4], v[5], v[6]);
+      target.velocity[b] = Vec3(v[7], v[8], v[9]);
+      target.angular_momentum[b] = Vec3(v[10], v[11], v[12]);
+    }
+  }
+  return largest_vote;
+}
+
+void DistributedSimulation::refresh_ghosts(Bodies& target) const {
+  std::vector<Buffer> out, in;
+  pack_refresh(send_slots_, receive_slots_, 0.0, out, in);
+  exchange_sized(comm_, neighbours_, out, in, tag_refresh, counters_.refresh);
+  unpack_refresh(receive_slots_, in, target);
+}
+
+void DistributedSimulation::agree_listed_ghosts() {
+  // The ghosts this rank's list refers to, per neighbour, as one flag per body of that
+  // neighbour's ghost message (the sizes are known to both sides: one message per neighbour
+  // each way, at rebuilds only); both sides then use the same lists until the next rebuild.
+  const std::size_t n = neighbours_.size();
+  std::vector<char> listed(state_.bodies.size(), 0);
+  for (const BodyPair& p : list_.body_pairs) {
+    listed[p.i] = 1;
+    listed[p.j] = 1;
+  }
+  listed_receive_.assign(n, {});
+  std::vector<Buffer> out(n), in(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    out[k].resize(receive_slots_[k].size());
+    for (std::size_t g = 0; g < receive_slots_[k].size(); ++g) {
+      out[k][g] = listed[receive_slots_[k][g]];
+      if (out[k][g]) listed_receive_[k].push_back(receive_slots_[k][g]);
+    }
+    in[k].resize(send_slots_[k].size());
+  }
+  exchange_sized(comm_, neighbours_, out, in, tag_listed, counters_.ghosts);
+  listed_send_.assign(n, {});
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t g = 0; g < send_slots_[k].size(); ++g)
+      if (in[k][g]) listed_send_[k].push_back(send_slots_[k][g]);
+}
+
+}  // namespace superdem
