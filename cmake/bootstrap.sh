@@ -45,10 +45,13 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_
 case "$action" in
   build) ;;
   demo)
-    # The demo campaign (campaigns/demo.json): six 100-body packings, every case resumable;
-    # run again, it skips what is finished.
+    # The demo campaigns: six 100-body packings (campaigns/demo.json, Figs. 2-3) and eight
+    # short shear flows of 187 spheres (campaigns/demo_shear.json, Figs. 4-5); every case is
+    # resumable, and run again a campaign skips what is finished.
     build/superdem campaign run campaigns/demo.json --jobs "$jobs"
+    build/superdem campaign run campaigns/demo_shear.json --jobs "$jobs"
     build/superdem figures results/demo -o results/demo/figures
+    build/superdem figures results/demo_shear -o results/demo_shear/figures
     ;;
   test)
     ctest --test-dir build -LE slow --output-on-failure -j"$jobs"
