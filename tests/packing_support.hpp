@@ -17,14 +17,18 @@ struct Packed {
   Simulation sim;
 };
 
-inline Packed pack_spheres(int n, double mu, int seed, double start_phi) {
+/// `protocol`: keys merged over {"type": "packing"} (e.g. {"drag_time": 1.0}).
+inline Packed pack_spheres(int n, double mu, int seed, double start_phi,
+                           const nlohmann::json& protocol_overrides = nlohmann::json::object()) {
+  nlohmann::json protocol_keys = {{"type", "packing"}};
+  protocol_keys.update(protocol_overrides);
   const nlohmann::json j = {{"shapes", {{{"name", "ball"}, {"sphere", 1.0}}}},
                             {"bodies", {{{"shape", "ball"}, {"count", n}}}},
                             {"box", {{"packing_fraction", start_phi}}},
                             {"contact", {{"mu", mu}}},
                             {"seed", seed},
                             {"initial", {{"speed", 0.1}}},
-                            {"protocol", {{"type", "packing"}}}};
+                            {"protocol", protocol_keys}};
   const CaseConfig c = read_case(j, ".");
   Simulation sim(initial_state(c), c.settings);
   PackingProtocol protocol(read_packing_settings(c.protocol, "/protocol"));

@@ -20,3 +20,23 @@ TEST(PackingValidation, FrictionalSpheresJamLooseWithFewerContacts) {
   Packed p = pack_spheres(100, 1.0, 1, 0.15);
   expect_packed_within(p, 0.54, 0.58, 4.0, 4.6);
 }
+
+// mu = 0.3 against Agnolin & Roux (2007): phi 0.593, z 4.5. A frictional packing's density
+// depends on how much the compression dissipates (README, "The packing protocol": measured,
+// 100 spheres: phi 0.569 with the default drag time 0.1, about 0.60 with 1.0; at mu = 0 the
+// drag changes nothing). The weak drag is the protocol that reference value belongs
+// to; the default (strong) drag is the one that matches Silbert's mu = 1 value above. Two seeds
+// Four seeds (the spread of 100-body packings is about 0.01 in phi, so their mean is good to
+// 0.005); the mean phi within 0.012 of the reference, z within 0.25.
+TEST(PackingValidation, FrictionalSpheresAtMu03ReachAgnolinAndRouxWithAWeakDrag) {
+  double phi = 0.0, z = 0.0;
+  for (int seed : {1, 2, 3, 4}) {
+    Packed p = pack_spheres(100, 0.3, seed, 0.15, {{"drag_time", 1.0}});
+    expect_stable_audit(p.result);
+    phi += 0.25 * p.result["packing_fraction"]["phi"].get<double>();
+    z += 0.25 * p.result["coordination"]["z_no_rattlers"].get<double>();
+  }
+  std::printf("[ packing ] mu 0.3, drag time 1, four seeds: mean phi %.4f, z %.3f\n", phi, z);
+  EXPECT_NEAR(phi, 0.593, 0.012);
+  EXPECT_NEAR(z, 4.5, 0.25);
+}
