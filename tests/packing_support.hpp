@@ -17,18 +17,8 @@ struct Packed {
   Simulation sim;
 };
 
-/// `protocol`: keys merged over {"type": "packing"} (e.g. {"drag_time": 1.0}).
-inline Packed pack_spheres(int n, double mu, int seed, double start_phi,
-                           const nlohmann::json& protocol_overrides = nlohmann::json::object()) {
-  nlohmann::json protocol_keys = {{"type", "packing"}};
-  protocol_keys.update(protocol_overrides);
-  const nlohmann::json j = {{"shapes", {{{"name", "ball"}, {"sphere", 1.0}}}},
-                            {"bodies", {{{"shape", "ball"}, {"count", n}}}},
-                            {"box", {{"packing_fraction", start_phi}}},
-                            {"contact", {{"mu", mu}}},
-                            {"seed", seed},
-                            {"initial", {{"speed", 0.1}}},
-                            {"protocol", protocol_keys}};
+/// Runs the packing protocol on a case (the case file's JSON) to the end and measures it.
+inline Packed pack_case(const nlohmann::json& j) {
   const CaseConfig c = read_case(j, ".");
   Simulation sim(initial_state(c), c.settings);
   PackingProtocol protocol(read_packing_settings(c.protocol, "/protocol"));
@@ -38,13 +28,28 @@ inline Packed pack_spheres(int n, double mu, int seed, double start_phi,
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   nlohmann::json r = measure_packing(sim);
   r["audit"] = protocol.audit_json();
-  std::printf("[ packing ] %d spheres, mu %g, seed %d: phi %.4f, z %.3f (all %.3f, rattlers %.3f), P %.3e, "
+  std::printf("[ packing ] %zu bodies, mu %g, seed %d: phi %.4f, z %.3f (all %.3f, rattlers %.3f), P %.3e, "
               "t %.1f, %lld steps, %lld probes, %.1f s\n",
-              n, mu, seed, r["packing_fraction"]["phi"].get<double>(), r["coordination"]["z_no_rattlers"].get<double>(),
+              sim.state().bodies.size(), c.settings.contact.mu, j.value("seed", 1),
+              r["packing_fraction"]["phi"].get<double>(), r["coordination"]["z_no_rattlers"].get<double>(),
               r["coordination"]["z_all"].get<double>(), r["coordination"]["rattler_fraction"].get<double>(),
               r["audit"]["contact_pressure"].get<double>(), sim.state().time, static_cast<long long>(sim.state().step),
               static_cast<long long>(protocol.probes()), seconds);
   return {r, std::move(sim)};
+}
+
+/// `protocol_overrides`: keys merged over {"type": "packing"} (e.g. {"drag_time": 1.0}).
+inline Packed pack_spheres(int n, double mu, int seed, double start_phi,
+                           const nlohmann::json& protocol_overrides = nlohmann::json::object()) {
+  nlohmann::json protocol_keys = {{"type", "packing"}};
+  protocol_keys.update(protocol_overrides);
+  return pack_case({{"shapes", {{{"name", "ball"}, {"sphere", 1.0}}}},
+                    {"bodies", {{{"shape", "ball"}, {"count", n}}}},
+                    {"box", {{"packing_fraction", start_phi}}},
+                    {"contact", {{"mu", mu}}},
+                    {"seed", seed},
+                    {"initial", {{"speed", 0.1}}},
+                    {"protocol", protocol_keys}});
 }
 
 inline void expect_stable_audit(const nlohmann::json& r) {

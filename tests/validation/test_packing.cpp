@@ -40,3 +40,40 @@ TEST(PackingValidation, FrictionalSpheresAtMu03ReachAgnolinAndRouxWithAWeakDrag)
   EXPECT_NEAR(phi, 0.593, 0.012);
   EXPECT_NEAR(z, 4.5, 0.25);
 }
+
+// A bidisperse mixture (the flow cell's sizes, 1 : 1.4, here in equal numbers, 50 + 50):
+// frictionless bidisperse spheres of this ratio jam at phi about 0.64 with an isostatic
+// backbone (O'Hern, Silbert, Liu & Nagel, PRE 68, 011306 (2003): phi_J 0.639-0.648 for
+// 1 : 1.4 in 3D). The mixture's counts and sizes are what the case asked for, and phi is from
+// both species' volumes. Measured: seeds 1-5 give phi 0.632, 0.641, 0.646, 0.631, 0.638 (spread
+// 0.006 at 100 bodies; 200 + 200 bodies give 0.641 and 0.640), so the mean of the first two
+// seeds is held to the reference's range widened by that spread, [0.630, 0.650].
+TEST(PackingValidation, BidisperseFrictionlessSpheresJamNearRandomClosePacking) {
+  double phi_mean = 0.0;
+  for (int seed : {1, 2}) {
+    Packed p = pack_case({{"shapes", {{{"name", "small"}, {"sphere", 1.0}}, {{"name", "large"}, {"sphere", 1.4}}}},
+                          {"bodies", {{{"shape", "small"}, {"count", 50}}, {{"shape", "large"}, {"count", 50}}}},
+                          {"box", {{"packing_fraction", 0.15}}},
+                          {"contact", {{"mu", 0.0}}},
+                          {"seed", seed},
+                          {"initial", {{"speed", 0.1}}},
+                          {"protocol", {{"type", "packing"}}}});
+    const SystemState& s = p.sim.state();
+    ASSERT_EQ(s.shapes.size(), 2u);
+    int small = 0, large = 0;
+    double volume = 0.0;
+    for (int shape : s.bodies.shape) {
+      const double r = s.shapes[shape].spheres.at(0).radius;
+      (std::abs(r - 1.0) < 1e-12 ? small : large) += 1;
+      volume += 4.0 / 3.0 * M_PI * r * r * r;
+    }
+    EXPECT_EQ(small, 50);
+    EXPECT_EQ(large, 50);
+    const double phi = p.result["packing_fraction"]["phi"].get<double>();
+    EXPECT_NEAR(phi, volume / s.box.volume(), 1e-12);  // from both species' volumes
+    phi_mean += 0.5 * phi;
+    expect_packed_within(p, 0.62, 0.66, 5.9, 6.1);  // each seed: z isostatic, stable, phi sane
+  }
+  EXPECT_GE(phi_mean, 0.630);
+  EXPECT_LE(phi_mean, 0.650);
+}
