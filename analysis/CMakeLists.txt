@@ -6,6 +6,7 @@ add_library(superdem_analysis STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/results.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/stats.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/output.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fig1.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/fig2.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/fig3.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/fig45_shear.cpp
@@ -15,7 +16,7 @@ add_library(superdem_analysis STATIC
 target_include_directories(superdem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(superdem_analysis PUBLIC superdem_lib)
 
-foreach(fig fig2 fig3 fig4 fig5)
+foreach(fig fig1 fig2 fig3 fig4 fig5)
   add_executable(superdem-${fig} ${CMAKE_CURRENT_SOURCE_DIR}/${fig}_main.cpp)
   target_link_libraries(superdem-${fig} PRIVATE superdem_analysis)
 endforeach()
@@ -29,4 +30,19 @@ if(TARGET superdem_unit_tests)
     SUPERDEM_FIG4_BINARY="$<TARGET_FILE:superdem-fig4>"
     SUPERDEM_FIG5_BINARY="$<TARGET_FILE:superdem-fig5>")
   add_dependencies(superdem_unit_tests superdem-fig2 superdem-fig3 superdem-fig4 superdem-fig5)
+  # `superdem figures` (run by the unit tests) runs superdem-fig1 too, which runs the renderer.
+  add_dependencies(superdem_unit_tests superdem-fig1)
+  if(TARGET superdem-render)
+    add_dependencies(superdem_unit_tests superdem-render)
+  endif()
+endif()
+
+# Fig. 1's test (tests/validation/test_fig1.cpp) runs superdem-fig1, which runs superdem-render
+# (a separate program: fig1.hpp says why), and reads the PNGs back with the renderer's reader.
+if(TARGET superdem_validation_tests AND TARGET superdem-render)
+  target_link_libraries(superdem_validation_tests PRIVATE superdem_render)
+  target_compile_definitions(superdem_validation_tests PRIVATE
+    SUPERDEM_FIG1_BINARY="$<TARGET_FILE:superdem-fig1>"
+    SUPERDEM_RENDER_BINARY="$<TARGET_FILE:superdem-render>")
+  add_dependencies(superdem_validation_tests superdem-fig1 superdem-render)
 endif()

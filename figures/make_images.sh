@@ -13,6 +13,12 @@
 # FIGURES=DIR writes DIR/fig1, DIR/fig3 instead of figures/ (for trial runs).
 # Fig. 1a needs no packing and is always made; with no packings found, the script says so and
 # stops after it with exit code 1.
+#
+# From a campaign's results, Fig. 1 is made by the analysis binary instead (`superdem-fig1
+# results/<campaign> -o figures/fig1`, also run by `superdem figures`; analysis/fig1.hpp), which
+# gives the renderer exactly the Fig. 1 arguments below, so both make the same PNG bytes from the
+# same states. This script stays for what the binary does not do: explicit snapshots, folders
+# without a campaign index (results/packings/), and Fig. 3's structures. Keep the two in step.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 RENDER=${RENDER:-build/render/superdem-render}

@@ -27,8 +27,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The figures made by analysis binaries, in order: packings (2, 3), then flow (4, 5).
-const std::vector<std::string> analysis_figures = {"fig2", "fig3", "fig4", "fig5"};
+/// The figures made by analysis binaries, in order: the rendered shapes and packings (1; its
+/// panel a needs no results, so it is made for every campaign), packings (2, 3), then flow
+/// (4, 5). superdem-fig1 finds the renderer itself (analysis/fig1.hpp).
+const std::vector<std::string> analysis_figures = {"fig1", "fig2", "fig3", "fig4", "fig5"};
 
 /// The analysis binaries' exit code for "no data for this figure" (analysis/figure_main.hpp).
 constexpr int exit_no_data = 5;
@@ -76,10 +78,12 @@ int figures_command(int argc, char** argv) {
   app.add_option("RESULTS_OR_CAMPAIGN", source,
                  "a results folder (results/<campaign>, with campaign.json) or a campaign file")
       ->required();
-  app.add_option("-o,--output", out, "figures go to DIR/fig2, DIR/fig3, ...")->capture_default_str();
+  app.add_option("-o,--output", out, "figures go to DIR/fig1, DIR/fig2, ...")
+      ->capture_default_str();
   app.add_option("--results", results_root, "where a campaign file's results are (as campaign run)")
       ->capture_default_str();
-  app.add_flag("--no-plot", no_plot, "CSV and gnuplot scripts only");
+  app.add_flag("--no-plot", no_plot,
+               "CSV and gnuplot scripts only, no images (Fig. 1: its manifest only)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

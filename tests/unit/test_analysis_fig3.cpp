@@ -121,10 +121,12 @@ TEST(AnalysisFigures, SuperdemFiguresRunsEveryBinary) {
   const std::string log = out + ".log";
   ASSERT_EQ(run_process({SUPERDEM_BINARY, "figures", fixture("campaign"), "-o", out}, log), 0)
       << read_text(log);
-  for (const char* f : {"/fig2/fig2.csv", "/fig2/fig2.png", "/fig3/fig3_gr.csv", "/fig3/fig3.png",
-                        "/fig3/fig3.svg", "/fig3/fig3_sphere_contacts.png"})
+  for (const char* f : {"/fig1/fig1a_shapes.png", "/fig1/fig1.csv", "/fig2/fig2.csv", "/fig2/fig2.png",
+                        "/fig3/fig3_gr.csv", "/fig3/fig3.png", "/fig3/fig3.svg", "/fig3/fig3_sphere_contacts.png"})
     EXPECT_TRUE(std::filesystem::exists(out + f)) << f;
-  EXPECT_NE(read_text(log).find("2 made, 0 failed"), std::string::npos) << read_text(log);
+  // Fig. 1's panel a needs no results; the fixture's s = 6 cases have no states: no b, c
+  EXPECT_FALSE(std::filesystem::exists(out + "/fig1/fig1b_s6_mu0.png"));
+  EXPECT_NE(read_text(log).find("3 made, 0 failed"), std::string::npos) << read_text(log);
   // a damaged campaign: every binary fails with the file named, superdem figures exits 1
   EXPECT_EQ(run_process({SUPERDEM_BINARY, "figures", fixture("damaged_json"), "-o", out}, log), 1);
   EXPECT_NE(read_text(log).find("damaged_json/s2_mu0_seed1/result.json"), std::string::npos);
