@@ -16,10 +16,12 @@ struct PairGeometry {
   Vec3 lever_i, lever_j;
 };
 
-inline Vec3 contact_force(const ContactParameters& p, const PairGeometry& g, const Vec3& v_i, const Vec3& w_i,
-                          const Vec3& v_j, const Vec3& w_j, double m_eff, Vec3& spring, double dt,
-                          bool update, double& normal_force) {
-  const Vec3 v_rel = v_i + w_i.cross(g.lever_i) - v_j - w_j.cross(g.lever_j);
+[[gnu::always_inline]] inline Vec3 contact_force(const ContactParameters& p, const PairGeometry& g, const Vec3& v_i,
+                                                 const Vec3& w_i, const Vec3& v_j, double jump_j, const Vec3& w_j,
+                                                 double m_eff, Vec3& spring, double dt, bool update,
+                                                 double& normal_force) {
+  const Vec3 image_velocity(jump_j, 0.0, 0.0);  // built in registers: no partial store to reload
+  const Vec3 v_rel = v_i + w_i.cross(g.lever_i) - (v_j + image_velocity) - w_j.cross(g.lever_j);
   const double v_n = v_rel.dot(g.normal);
   const Vec3 v_t = v_rel - v_n * g.normal;
   normal_force = normal_force_magnitude(p, g.overlap, m_eff, v_n);
@@ -96,11 +98,10 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     Vec3& spring = list.spring[c];
     if (list.last_touch[c] != evaluation - 1) spring.setZero();
     list.last_touch[c] = evaluation;
-    Vec3 v_j = bodies.velocity[bp.j];
-    v_j.x() += jump[p];
     double normal_force;
-    const Vec3 f = contact_force(params, g, bodies.velocity[bp.i], frames.angular_velocity[bp.i], v_j,
-                                 frames.angular_velocity[bp.j], bp.m_eff, spring, dt, update, normal_force);
+    const Vec3 f = contact_force(params, g, bodies.velocity[bp.i], frames.angular_velocity[bp.i],
+                                 bodies.velocity[bp.j], jump[p], frames.angular_velocity[bp.j], bp.m_eff, spring,
+                                 dt, update, normal_force);
     bodies.force[bp.i] += f;
     bodies.force[bp.j] -= f;
     bodies.torque[bp.i] += g.lever_i.cross(f);
@@ -142,7 +143,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         entry.last_touch = evaluation;
         double normal_force;
         const Vec3 f = contact_force(params, g, bodies.velocity[body], frames.angular_velocity[body], wall.velocity,
-                                     Vec3::Zero(), shape.mass(), entry.spring, dt, update, normal_force);
+                                     0.0, Vec3::Zero(), shape.mass(), entry.spring, dt, update, normal_force);
         bodies.force[body] += f;
         bodies.torque[body] += g.lever_i.cross(f);
         totals.wall_force[w] -= f;

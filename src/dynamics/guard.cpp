@@ -170,6 +170,9 @@ std::optional<GuardViolation> find_deep_overlap(const Simulation& sim, const Gua
     const Wall& wall = state.walls[w];
     for (std::size_t b = 0; b < bodies.size(); ++b) {
       const double height = (bodies.position[b] - wall.point).dot(wall.normal);
+      // Beyond its bounding radius no sphere overlaps (and the frames move only the spheres
+      // that can touch, SphereFrames::update_listed).
+      if (height > state.shapes[bodies.shape[b]].bounding_radius) continue;
       for (int k = frames.first[b]; k < frames.first[b + 1]; ++k) {
         const SphereOffset& s = offset[k];
         const double ratio = (s.radius - height - Vec3(s.x, s.y, s.z).dot(wall.normal)) / s.radius;

@@ -40,8 +40,12 @@ void Simulation::step(bool measure) {
   state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;        // 3 (homogeneous shear)
   wrap_into_box(state_.box, bodies);
   const std::int64_t evaluation = state_.step + 1;
-  frames_.update(state_);                                    // 5
-  if (list_.needs_rebuild(state_)) list_.build(state_, frames_, state_.step);  // 4
+  if (list_.needs_rebuild(state_)) {                         // 4, 5: all frames, a new list
+    frames_.update(state_);
+    list_.build(state_, frames_, state_.step);
+  } else {
+    frames_.update_listed(state_, 0, bodies.size(), list_.listed_spheres);  // 5: what the list reads
+  }
   ContactTotals totals = compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, dt, evaluation,
                                         {.update_springs = true, .observe = measure}, scratch_);  // 6
   if (measure) last_totals_ = std::move(totals);

@@ -187,6 +187,10 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
   }
   spring.assign(sphere_a.size(), Vec3::Zero());
   last_touch.assign(sphere_a.size(), -1);
+  listed_spheres.assign(sphere_a.begin(), sphere_a.end());
+  listed_spheres.insert(listed_spheres.end(), sphere_b.begin(), sphere_b.end());
+  std::sort(listed_spheres.begin(), listed_spheres.end());
+  listed_spheres.erase(std::unique(listed_spheres.begin(), listed_spheres.end()), listed_spheres.end());
   // The new list is sorted by (pair, a, b) and pairs by id, which is the key order; a search
   // keeps this independent of it.
   std::size_t restored = 0;

@@ -62,6 +62,9 @@ class ContactList {
   std::vector<std::int32_t> pair_of;    ///< index into body_pairs
   std::vector<Vec3> spring;             ///< tangential spring xi
   std::vector<std::int64_t> last_touch; ///< step at which the pair last touched (-1: never)
+  /// Every contact sphere a candidate names, sorted and unique: until the next build these are
+  /// the only sphere offsets the force pass reads between bodies (SphereFrames::update_listed).
+  std::vector<int> listed_spheres;
 
   /// The springs of candidates that touched at `step`, keyed by global ids (for checkpoints).
   std::vector<ContactSpring> touching_springs(const SystemState& state, const SphereFrames& frames,

@@ -17,40 +17,67 @@ void SphereFrames::layout(const SystemState& state) {
     for (std::size_t k = 0; k < shape.contact_spheres.size(); ++k) {
       sphere_in_shape[first[b] + k] = shape.contact_spheres[k];
     }
+    // The integrator never turns a centred sphere, so its offset is set here for good.
+    if (shape.orientation_free) update_offsets(state, b, first[b], first[b + 1]);
   }
   angular_velocity.resize(bodies.size());
 }
+
+namespace {
+
+/// Whether the body's bounding sphere reaches a wall: the force pass then visits all its spheres.
+bool reaches_a_wall(const SystemState& state, std::size_t b) {
+  const double reach = state.shapes[state.bodies.shape[b]].bounding_radius;
+  for (const Wall& wall : state.walls)
+    if ((state.bodies.position[b] - wall.point).dot(wall.normal) <= reach) return true;
+  return false;
+}
+
+}  // namespace
 
 void SphereFrames::update(const SystemState& state, std::size_t begin_body, std::size_t end_body) {
   const Bodies& bodies = state.bodies;
   for (std::size_t b = begin_body; b < end_body; ++b) {
     const Shape& shape = state.shapes[bodies.shape[b]];
-    const Mat3 rotation = bodies.orientation[b].toRotationMatrix();
-    const int begin = first[b];
-    const int count = first[b + 1] - begin;
-    for (int k = 0; k < count; ++k) {
-      const Sphere& s = shape.spheres[sphere_in_shape[begin + k]];
-      const Vec3 d = rotation * s.centre;
-      offset[begin + k] = {d.x(), d.y(), d.z(), s.radius};
-    }
     angular_velocity[b] = angular_velocity_of(shape, bodies.orientation[b], bodies.angular_momentum[b]);
+    if (shape.orientation_free) continue;  // its offset was set by layout(), for good
+    update_offsets(state, b, first[b], first[b + 1]);
+  }
+}
+
+void SphereFrames::update_offsets(const SystemState& state, std::size_t b, int begin, int end) {
+  const Shape& shape = state.shapes[state.bodies.shape[b]];
+  const Mat3 rotation = state.bodies.orientation[b].toRotationMatrix();
+  for (int k = begin; k < end; ++k) {
+    const Sphere& s = shape.spheres[sphere_in_shape[k]];
+    const Vec3 d = rotation * s.centre;
+    offset[k] = {d.x(), d.y(), d.z(), s.radius};
   }
 }
 
 void SphereFrames::update_listed(const SystemState& state, std::size_t begin_body, std::size_t end_body,
                                  const std::vector<int>& spheres) {
   const Bodies& bodies = state.bodies;
+  const bool walls = !state.walls.empty();
   auto it = std::lower_bound(spheres.begin(), spheres.end(), first[begin_body]);
   for (std::size_t b = begin_body; b < end_body; ++b) {
     const Shape& shape = state.shapes[bodies.shape[b]];
     angular_velocity[b] = angular_velocity_of(shape, bodies.orientation[b], bodies.angular_momentum[b]);
-    if (it == spheres.end() || *it >= first[b + 1]) continue;
-    const Mat3 rotation = bodies.orientation[b].toRotationMatrix();
-    for (; it != spheres.end() && *it < first[b + 1]; ++it) {
-      const Sphere& s = shape.spheres[sphere_in_shape[*it]];
-      const Vec3 d = rotation * s.centre;
-      offset[*it] = {d.x(), d.y(), d.z(), s.radius};
+    auto listed_end = it;  // the body's listed spheres are a (short) run from it
+    while (listed_end != spheres.end() && *listed_end < first[b + 1]) ++listed_end;
+    if (!shape.orientation_free) {
+      if (walls && reaches_a_wall(state, b)) {
+        update_offsets(state, b, first[b], first[b + 1]);
+      } else if (it != listed_end) {
+        const Mat3 rotation = bodies.orientation[b].toRotationMatrix();
+        for (auto k = it; k != listed_end; ++k) {
+          const Sphere& s = shape.spheres[sphere_in_shape[*k]];
+          const Vec3 d = rotation * s.centre;
+          offset[*k] = {d.x(), d.y(), d.z(), s.radius};
+        }
+      }
     }
+    it = listed_end;
   }
 }
 

@@ -28,10 +28,15 @@ struct SphereFrames {
   /// update with the ghost refresh).
   void update(const SystemState& state, std::size_t begin, std::size_t end);
   /// The same for bodies [begin, end), but only the listed contact spheres (sorted global
-  /// indices) get their offsets: a ghost body needs only the spheres its rank's list refers to.
-  /// The arithmetic is update()'s, so the listed offsets are the same bits.
+  /// indices, e.g. ContactList::listed_spheres) get their offsets, and every contact sphere of a
+  /// body whose bounding sphere reaches a wall (the force pass's wall test). Between list builds
+  /// nothing else reads an offset, so a step moves only these; the arithmetic is update()'s, so
+  /// they are the same bits. The other offsets are left as they were.
   void update_listed(const SystemState& state, std::size_t begin, std::size_t end, const std::vector<int>& spheres);
-};
 
+ private:
+  /// R(q) d for the body's contact spheres [begin, end) (global indices).
+  void update_offsets(const SystemState& state, std::size_t body, int begin, int end);
+};
 
 }  // namespace superdem

@@ -329,14 +329,6 @@ void DistributedSimulation::migrate(std::vector<ContactSpring>& carried) {
 void DistributedSimulation::mark_built() {
   agree_listed_ghosts();
   const Bodies& bodies = state_.bodies;
-  // The ghosts' contact spheres the new list refers to: the only ones a step must move.
-  const int first_ghost_sphere = frames_.first[owned_];
-  ghost_spheres_.clear();
-  for (std::size_t c = 0; c < list_.sphere_a.size(); ++c)
-    for (const int k : {list_.sphere_a[c], list_.sphere_b[c]})
-      if (k >= first_ghost_sphere) ghost_spheres_.push_back(k);
-  std::sort(ghost_spheres_.begin(), ghost_spheres_.end());
-  ghost_spheres_.erase(std::unique(ghost_spheres_.begin(), ghost_spheres_.end()), ghost_spheres_.end());
   built_unwrapped_.resize(owned_);
   built_orientation_.assign(bodies.orientation.begin(), bodies.orientation.begin() + static_cast<std::ptrdiff_t>(owned_));
   for (std::size_t b = 0; b < owned_; ++b) built_unwrapped_[b] = unwrapped(state_.box, bodies, b);
@@ -391,7 +383,7 @@ void DistributedSimulation::step(bool measure) {
   bool arrived = false;
   int voted = vote_by_refresh ? 1 : 0;
   for (std::size_t begin = 0; begin < owned_; begin += chunk) {
-    frames_.update(state_, begin, std::min(owned_, begin + chunk));
+    frames_.update_listed(state_, begin, std::min(owned_, begin + chunk), list_.listed_spheres);
     if (!arrived) arrived = pending.test();
     if (!voted) check_mpi(MPI_Test(&vote, &voted, MPI_STATUS_IGNORE), "MPI_Test");
   }
@@ -423,7 +415,7 @@ void DistributedSimulation::step(bool measure) {
     counters_.build_seconds += seconds_since(mark);
     ++counters_.rebuilds;
   } else {
-    frames_.update_listed(state_, owned_, bodies.size(), ghost_spheres_);  // 5 (ghosts' listed spheres)
+    frames_.update_listed(state_, owned_, bodies.size(), list_.listed_spheres);  // 5 (ghosts' listed spheres)
     counters_.frames_seconds += seconds_since(mark);
   }
   ContactTotals totals = compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, dt, evaluation,

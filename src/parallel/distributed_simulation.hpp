@@ -29,6 +29,7 @@
 /// serial Simulation's. Global sums (observe(), last_totals()) are added in rank order: the
 /// same bits for the same rank count, on every rank; the serial bits on one rank; rounding-
 /// level differences between rank counts.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include "parallel/mpi.hpp"
@@ -109,7 +110,10 @@ class DistributedSimulation : public Engine {
   double ghost_width() const { return ghost_width_; }
   /// Ghosts' contact spheres, and those of them the list refers to (the ones a step moves).
   std::size_t ghost_contact_spheres() const { return frames_.offset.size() - static_cast<std::size_t>(frames_.first[owned_]); }
-  std::size_t ghost_spheres_in_list() const { return ghost_spheres_.size(); }
+  std::size_t ghost_spheres_in_list() const {
+    const std::vector<int>& listed = list_.listed_spheres;
+    return static_cast<std::size_t>(listed.end() - std::lower_bound(listed.begin(), listed.end(), frames_.first[owned_]));
+  }
   /// Ghosts the list refers to (refreshed every step).
   std::size_t listed_ghosts() const {
     std::size_t n = 0;
@@ -163,7 +167,6 @@ class DistributedSimulation : public Engine {
   /// are needed only by the next rebuild, which sends them again).
   SlotLists listed_send_, listed_receive_;
   std::vector<Buffer> refresh_out_, refresh_in_; ///< kept between steps: no allocation per step
-  std::vector<int> ghost_spheres_;               ///< ghosts' contact spheres in the list (sorted)
 
   SphereFrames frames_;
   ContactList list_;

@@ -2,7 +2,8 @@
 // (the anchor states of `superdem bench`, with its settings: mu 0.5, dt 1e-4, skin 0.02,
 // LAMMPS' lever arm), the force kernel alone (compute_forces on the built list, repeated) against
 // the whole step, and the step's other parts timed one by one: the two half kicks, the drift
-// (translation + rotation), wrapping into the box, the sphere frames, the rebuild test, and the
+// (translation + rotation), wrapping into the box, the sphere frames (the listed spheres', as a
+// step between builds moves them), the rebuild test, and the
 // list builds (the time of one build times the builds per step of the scene's run). Medians of
 // repeats of this thread's CPU time; each part is timed on copies of the scene's state, so nothing
 // changes the scene.
@@ -194,7 +195,7 @@ int main(int argc, char** argv) {
     const double wrap = time_per_call(
         repeats, steps, [&] { bodies = state.bodies; }, [&] { wrap_into_box(state.box, bodies); });
     SphereFrames frames_copy = frames;
-    const double frame_time = time_per_call(repeats, steps, [] {}, [&] { frames_copy.update(state); });
+    const double frame_time = time_per_call(repeats, steps, [] {}, [&] { frames_copy.update_listed(state, 0, state.bodies.size(), list.listed_spheres); });
     const double rebuild_test = time_per_call(repeats, steps, [] {}, [&] { (void)list.needs_rebuild(state); });
     const std::int64_t build_calls = std::max<std::int64_t>(3, steps / 50);
     ContactList rebuilt = list;
