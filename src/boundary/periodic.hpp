@@ -13,22 +13,43 @@
 
 namespace superdem {
 
-inline Vec3 minimum_image(const Box& box, Vec3 d) {
-  if (box.periodic[1]) {
-    const double ny = std::nearbyint(d.y() / box.length.y());
-    d.y() -= ny * box.length.y();
-    d.x() -= ny * box.tilt_xy;
-  }
-  if (box.periodic[0]) d.x() -= std::nearbyint(d.x() / box.length.x()) * box.length.x();
-  if (box.periodic[2]) d.z() -= std::nearbyint(d.z() / box.length.z()) * box.length.z();
-  return d;
-}
+/// The box's periodic images, with its inverse lengths computed once: the image count is
+/// nearbyint(d / L), taken as d * (1 / L), so a loop over many pairs needs no division. (The two
+/// can differ only where d / L is within a rounding of a half-integer, i.e. at half the box,
+/// beyond every contact reach.)
+class PeriodicImages {
+ public:
+  explicit PeriodicImages(const Box& box)
+      : length_(box.length), inverse_(1.0 / box.length.x(), 1.0 / box.length.y(), 1.0 / box.length.z()),
+        tilt_(box.tilt_xy), tilt_rate_(box.tilt_xy_rate), periodic_(box.periodic) {}
 
-/// Number of +y images between the raw difference and its minimum image (for the velocity
-/// jump across a sheared boundary: the +y image moves at tilt_xy_rate in x).
-inline double y_image_shift(const Box& box, const Vec3& d) {
-  return box.periodic[1] ? -std::nearbyint(d.y() / box.length.y()) : 0.0;
-}
+  Vec3 minimum_image(Vec3 d) const {
+    if (periodic_[1]) {
+      const double ny = std::nearbyint(d.y() * inverse_.y());
+      d.y() -= ny * length_.y();
+      d.x() -= ny * tilt_;
+    }
+    if (periodic_[0]) d.x() -= std::nearbyint(d.x() * inverse_.x()) * length_.x();
+    if (periodic_[2]) d.z() -= std::nearbyint(d.z() * inverse_.z()) * length_.z();
+    return d;
+  }
+
+  /// Number of +y images between the raw difference and its minimum image (for the velocity
+  /// jump across a sheared boundary: the +y image moves at tilt_xy_rate in x).
+  double y_image_shift(const Vec3& d) const { return periodic_[1] ? -std::nearbyint(d.y() * inverse_.y()) : 0.0; }
+
+  /// The x velocity jump of the minimum image of the raw difference d (Lees-Edwards).
+  double image_velocity_jump(const Vec3& d) const { return y_image_shift(d) * tilt_rate_; }
+
+ private:
+  Vec3 length_, inverse_;
+  double tilt_, tilt_rate_;
+  decltype(Box::periodic) periodic_;
+};
+
+inline Vec3 minimum_image(const Box& box, const Vec3& d) { return PeriodicImages(box).minimum_image(d); }
+
+inline double y_image_shift(const Box& box, const Vec3& d) { return PeriodicImages(box).y_image_shift(d); }
 
 /// Wraps body centres back into the box; updates the image counters. With a tilt, a body that
 /// crosses y also gets the velocity jump of its new image (Lees-Edwards). Every body, or the

@@ -17,10 +17,9 @@ struct PairGeometry {
 };
 
 [[gnu::always_inline]] inline Vec3 contact_force(const ContactParameters& p, const PairGeometry& g, const Vec3& v_i,
-                                                 const Vec3& w_i, const Vec3& v_j, double jump_j, const Vec3& w_j,
+                                                 const Vec3& w_i, const Vec3& v_j, const Vec3& image_velocity, const Vec3& w_j,
                                                  double m_eff, Vec3& spring, double dt, bool update,
                                                  double& normal_force) {
-  const Vec3 image_velocity(jump_j, 0.0, 0.0);  // built in registers: no partial store to reload
   const Vec3 v_rel = v_i + w_i.cross(g.lever_i) - (v_j + image_velocity) - w_j.cross(g.lever_j);
   const double v_n = v_rel.dot(g.normal);
   const Vec3 v_t = v_rel - v_n * g.normal;
@@ -51,14 +50,17 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   // Per body pair: the minimum-image branch vector and the image's velocity jump (shear).
   const std::size_t n_pairs = list.body_pairs.size();
   std::vector<Vec3>& branch = scratch.branch;
-  std::vector<double>& jump = scratch.jump;
+  // (The image velocity is a whole vector read from memory: a scalar put into a vector here
+  // costs a failed store-to-load forward per contact, about a tenth of the kernel.)
+  std::vector<Vec3>& image_velocity = scratch.image_velocity;
   branch.resize(n_pairs);
-  jump.resize(n_pairs);
+  image_velocity.resize(n_pairs);
+  const PeriodicImages images(box);
   for (std::size_t p = 0; p < n_pairs; ++p) {
     const BodyPair& bp = list.body_pairs[p];
     const Vec3 raw = bodies.position[bp.i] - bodies.position[bp.j];
-    branch[p] = minimum_image(box, raw);
-    jump[p] = y_image_shift(box, raw) * box.tilt_xy_rate;
+    branch[p] = images.minimum_image(raw);
+    image_velocity[p] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
   }
 
   // Pass 1: which candidates touch (a tight loop over the whole list).
@@ -100,7 +102,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     list.last_touch[c] = evaluation;
     double normal_force;
     const Vec3 f = contact_force(params, g, bodies.velocity[bp.i], frames.angular_velocity[bp.i],
-                                 bodies.velocity[bp.j], jump[p], frames.angular_velocity[bp.j], bp.m_eff, spring,
+                                 bodies.velocity[bp.j], image_velocity[p], frames.angular_velocity[bp.j], bp.m_eff, spring,
                                  dt, update, normal_force);
     bodies.force[bp.i] += f;
     bodies.force[bp.j] -= f;
@@ -143,7 +145,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         entry.last_touch = evaluation;
         double normal_force;
         const Vec3 f = contact_force(params, g, bodies.velocity[body], frames.angular_velocity[body], wall.velocity,
-                                     0.0, Vec3::Zero(), shape.mass(), entry.spring, dt, update, normal_force);
+                                     Vec3::Zero(), Vec3::Zero(), shape.mass(), entry.spring, dt, update, normal_force);
         bodies.force[body] += f;
         bodies.torque[body] += g.lever_i.cross(f);
         totals.wall_force[w] -= f;

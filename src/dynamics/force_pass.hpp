@@ -30,7 +30,7 @@ struct WallContacts {
 /// Buffers of the force pass, kept between steps so the hot loop allocates nothing.
 struct ForceScratch {
   std::vector<Vec3> branch;             ///< per body pair: minimum-image X_i - X_j
-  std::vector<double> jump;             ///< per body pair: x velocity of j's image (sheared box)
+  std::vector<Vec3> image_velocity;     ///< per body pair: velocity of j's image (x only, sheared box)
   std::vector<std::int32_t> touching;   ///< candidates that touch now
 };
 

@@ -47,13 +47,14 @@ void ContactList::build_body_pairs(const SystemState& state, const std::vector<c
   for (int s : bodies.shape) largest = std::max(largest, state.shapes[s].bounding_radius);
   const double reach = 2.0 * largest + skin_;
   body_pairs.clear();
+  const PeriodicImages images(box);
   auto consider = [&](int i, int j) {
     if (owned && !(*owned)[i] && !(*owned)[j]) return;  // a ghost pair: no owned body needs it
     if (bodies.id[i] > bodies.id[j]) std::swap(i, j);    // i: the smaller id (see the header)
     const Shape& si = state.shapes[bodies.shape[i]];
     const Shape& sj = state.shapes[bodies.shape[j]];
     const double cut = si.bounding_radius + sj.bounding_radius + skin_;
-    const Vec3 d = minimum_image(box, bodies.position[i] - bodies.position[j]);
+    const Vec3 d = images.minimum_image(bodies.position[i] - bodies.position[j]);
     if (d.squaredNorm() < cut * cut) body_pairs.push_back({i, j, effective_mass(si.mass(), sj.mass())});
   };
   // Cells of at least `reach` per side along each axis; the tilt widens the x search.
@@ -105,8 +106,8 @@ void ContactList::build_body_pairs(const SystemState& state, const std::vector<c
             }
             if (!outside) neighbour_cells.push_back(index(c));
           }
-      std::sort(neighbour_cells.begin(), neighbour_cells.end());
-      neighbour_cells.erase(std::unique(neighbour_cells.begin(), neighbour_cells.end()), neighbour_cells.end());
+      // No cell comes twice: brute force is taken unless there are at least 3 cells per axis
+      // and more than 2 x_range + 1 along x, so the wrapped offsets are distinct.
       for (int c : neighbour_cells)
         for (int j = head[c]; j >= 0; j = next[j])
           if (j > static_cast<int>(i)) consider(static_cast<int>(i), j);
@@ -161,6 +162,10 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
     auto cull = [&](int body, const Quat& q_other, const Vec3& centre_to_other, const Shape& other,
                     std::vector<int>& kept) {
       kept.clear();
+      if (frames.first[body + 1] - frames.first[body] == 1) {  // one sphere: the pair test below decides
+        kept.push_back(frames.first[body]);
+        return;
+      }
       const Mat3 to_other = q_other.conjugate().toRotationMatrix();
       for (int k = frames.first[body]; k < frames.first[body + 1]; ++k) {
         const SphereOffset& o = frames.offset[k];
@@ -187,10 +192,11 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
   }
   spring.assign(sphere_a.size(), Vec3::Zero());
   last_touch.assign(sphere_a.size(), -1);
-  listed_spheres.assign(sphere_a.begin(), sphere_a.end());
-  listed_spheres.insert(listed_spheres.end(), sphere_b.begin(), sphere_b.end());
-  std::sort(listed_spheres.begin(), listed_spheres.end());
-  listed_spheres.erase(std::unique(listed_spheres.begin(), listed_spheres.end()), listed_spheres.end());
+  std::vector<char> named(frames.offset.size(), 0);  // a mark per sphere, then in order: no sort
+  for (std::size_t c = 0; c < sphere_a.size(); ++c) named[sphere_a[c]] = named[sphere_b[c]] = 1;
+  listed_spheres.clear();
+  for (std::size_t k = 0; k < named.size(); ++k)
+    if (named[k]) listed_spheres.push_back(static_cast<int>(k));
   // The new list is sorted by (pair, a, b) and pairs by id, which is the key order; a search
   // keeps this independent of it.
   std::size_t restored = 0;

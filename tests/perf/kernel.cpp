@@ -169,9 +169,10 @@ int main(int argc, char** argv) {
     const double scan = time_per_call(
         repeats, steps, [] {},
         [&] {
+          const PeriodicImages images(state.box);
           for (std::size_t p = 0; p < list.body_pairs.size(); ++p)
-            branch[p] = minimum_image(state.box, state.bodies.position[list.body_pairs[p].i] -
-                                                     state.bodies.position[list.body_pairs[p].j]);
+            branch[p] = images.minimum_image(state.bodies.position[list.body_pairs[p].i] -
+                                             state.bodies.position[list.body_pairs[p].j]);
           hits.clear();
           const SphereOffset* offset = frames.offset.data();
           for (std::size_t c = 0; c < list.sphere_a.size(); ++c) {
