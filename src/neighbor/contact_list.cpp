@@ -166,10 +166,16 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
         kept.push_back(frames.first[body]);
         return;
       }
+      // Two necessary conditions for a sphere to have a candidate among the other's: within
+      // the skin of the other's bounding sphere (no rotation needed: tried first), and of its
+      // body-frame box. Neither changes the candidates, only how many spheres reach the pair test.
       const Mat3 to_other = q_other.conjugate().toRotationMatrix();
       for (int k = frames.first[body]; k < frames.first[body + 1]; ++k) {
         const SphereOffset& o = frames.offset[k];
-        const Vec3 y = to_other * (Vec3(o.x, o.y, o.z) - centre_to_other);
+        const Vec3 from_other = Vec3(o.x, o.y, o.z) - centre_to_other;
+        const double ball = other.bounding_radius + o.radius + skin_;
+        if (from_other.squaredNorm() >= ball * ball) continue;
+        const Vec3 y = to_other * from_other;
         const Vec3 limit = other.half_extent + Vec3::Constant(o.radius + skin_);
         if ((y.cwiseAbs().array() < limit.array()).all()) kept.push_back(k);
       }
