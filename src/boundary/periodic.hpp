@@ -36,7 +36,9 @@ class PeriodicImages {
 
   /// Number of +y images between the raw difference and its minimum image (for the velocity
   /// jump across a sheared boundary: the +y image moves at tilt_xy_rate in x).
-  double y_image_shift(const Vec3& d) const { return periodic_[1] ? -std::nearbyint(d.y() * inverse_.y()) : 0.0; }
+  double y_image_shift(const Vec3& d) const {
+    return periodic_[1] ? -std::nearbyint(d.y() * inverse_.y()) : 0.0;
+  }
 
   /// The x velocity jump of the minimum image of the raw difference d (Lees-Edwards).
   double image_velocity_jump(const Vec3& d) const { return y_image_shift(d) * tilt_rate_; }

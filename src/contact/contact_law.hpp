@@ -49,10 +49,9 @@ struct TangentialResult {
 /// F_t is scaled to mu |F_n| and xi reset to the spring that produces it (LAMMPS'
 /// gran/hooke/history, including its projection without magnitude rescaling). With
 /// `update` false (LAMMPS' set-up evaluation) the spring is neither advanced nor projected.
-[[gnu::always_inline]] inline TangentialResult tangential_force(const ContactParameters& p, const Vec3& spring_old,
-                                         const Vec3& tangential_velocity, const Vec3& normal,
-                                         double m_eff, double normal_force, double dt,
-                                         bool update = true) {
+[[gnu::always_inline]] inline TangentialResult tangential_force(
+    const ContactParameters& p, const Vec3& spring_old, const Vec3& tangential_velocity, const Vec3& normal,
+    double m_eff, double normal_force, double dt, bool update = true) {
   Vec3 spring = spring_old;
   if (update) spring += tangential_velocity * dt;
   // Only whether |xi| is zero matters below; squared norms avoid square roots on the common,

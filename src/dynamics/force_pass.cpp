@@ -16,10 +16,10 @@ struct PairGeometry {
   Vec3 lever_i, lever_j;
 };
 
-[[gnu::always_inline]] inline Vec3 contact_force(const ContactParameters& p, const PairGeometry& g, const Vec3& v_i,
-                                                 const Vec3& w_i, const Vec3& v_j, const Vec3& image_velocity, const Vec3& w_j,
-                                                 double m_eff, Vec3& spring, double dt, bool update,
-                                                 double& normal_force) {
+[[gnu::always_inline]] inline Vec3 contact_force(const ContactParameters& p, const PairGeometry& g,
+                                                 const Vec3& v_i, const Vec3& w_i, const Vec3& v_j,
+                                                 const Vec3& image_velocity, const Vec3& w_j, double m_eff,
+                                                 Vec3& spring, double dt, bool update, double& normal_force) {
   const Vec3 v_rel = v_i + w_i.cross(g.lever_i) - (v_j + image_velocity) - w_j.cross(g.lever_j);
   const double v_n = v_rel.dot(g.normal);
   const Vec3 v_t = v_rel - v_n * g.normal;
@@ -102,8 +102,8 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     list.last_touch[c] = evaluation;
     double normal_force;
     const Vec3 f = contact_force(params, g, bodies.velocity[bp.i], frames.angular_velocity[bp.i],
-                                 bodies.velocity[bp.j], image_velocity[p], frames.angular_velocity[bp.j], bp.m_eff, spring,
-                                 dt, update, normal_force);
+                                 bodies.velocity[bp.j], image_velocity[p], frames.angular_velocity[bp.j],
+                                 bp.m_eff, spring, dt, update, normal_force);
     bodies.force[bp.i] += f;
     bodies.force[bp.j] -= f;
     bodies.torque[bp.i] += g.lever_i.cross(f);
@@ -144,8 +144,9 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         if (entry.last_touch != evaluation - 1) entry.spring.setZero();
         entry.last_touch = evaluation;
         double normal_force;
-        const Vec3 f = contact_force(params, g, bodies.velocity[body], frames.angular_velocity[body], wall.velocity,
-                                     Vec3::Zero(), Vec3::Zero(), shape.mass(), entry.spring, dt, update, normal_force);
+        const Vec3 f = contact_force(params, g, bodies.velocity[body], frames.angular_velocity[body],
+                                     wall.velocity, Vec3::Zero(), Vec3::Zero(), shape.mass(), entry.spring, dt,
+                                     update, normal_force);
         bodies.force[body] += f;
         bodies.torque[body] += g.lever_i.cross(f);
         totals.wall_force[w] -= f;

@@ -43,9 +43,10 @@ SafeStep safe_step(const Simulation& sim, const GuardSettings& g) {
 
   std::vector<int> touching(list.body_pairs.size(), 0);
   std::vector<Vec3> branch(list.body_pairs.size());
+  const PeriodicImages images(state.box);
   for (std::size_t k = 0; k < list.body_pairs.size(); ++k) {
     const BodyPair& bp = list.body_pairs[k];
-    branch[k] = minimum_image(state.box, bodies.position[bp.i] - bodies.position[bp.j]);
+    branch[k] = images.minimum_image(bodies.position[bp.i] - bodies.position[bp.j]);
   }
   for (std::size_t c = 0; c < list.sphere_a.size(); ++c) {
     const SphereOffset& a = offset[list.sphere_a[c]];
@@ -154,11 +155,12 @@ std::optional<GuardViolation> find_deep_overlap(const Simulation& sim, const Gua
   double worst = 0.0;  // overlap / smaller radius
   std::int64_t worst_candidate = -1;
   int worst_wall = -1, worst_wall_sphere = -1;
+  const PeriodicImages images(state.box);
   for (std::size_t c = 0; c < list.sphere_a.size(); ++c) {
     const BodyPair& bp = list.body_pairs[list.pair_of[c]];
     const SphereOffset& a = offset[list.sphere_a[c]];
     const SphereOffset& b = offset[list.sphere_b[c]];
-    const Vec3 d = minimum_image(state.box, bodies.position[bp.i] - bodies.position[bp.j]) +
+    const Vec3 d = images.minimum_image(bodies.position[bp.i] - bodies.position[bp.j]) +
                    Vec3(a.x - b.x, a.y - b.y, a.z - b.z);
     const double ratio = (a.radius + b.radius - d.norm()) / std::min(a.radius, b.radius);
     if (ratio > worst) {

@@ -151,11 +151,12 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
   sphere_b.clear();
   pair_of.clear();
   std::vector<int> near_i, near_j;
+  const PeriodicImages images(state.box);
   for (std::size_t p = 0; p < body_pairs.size(); ++p) {
     const BodyPair& bp = body_pairs[p];
     const Shape& si = state.shapes[bodies.shape[bp.i]];
     const Shape& sj = state.shapes[bodies.shape[bp.j]];
-    const Vec3 d = minimum_image(state.box, bodies.position[bp.i] - bodies.position[bp.j]);
+    const Vec3 d = images.minimum_image(bodies.position[bp.i] - bodies.position[bp.j]);
     const Quat& qi = bodies.orientation[bp.i];
     const Quat& qj = bodies.orientation[bp.j];
     // Cull: spheres of i that come within the skin of j's body-frame box, and vice versa.

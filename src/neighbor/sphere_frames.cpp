@@ -25,6 +25,13 @@ void SphereFrames::layout(const SystemState& state) {
 
 namespace {
 
+/// R d and r of one sphere: the one arithmetic of every update (by value, so that the caller's
+/// rotation stays in registers across its loop).
+inline SphereOffset rotated(const Sphere& s, const Mat3& rotation) {
+  const Vec3 d = rotation * s.centre;
+  return {d.x(), d.y(), d.z(), s.radius};
+}
+
 /// Whether the body's bounding sphere reaches a wall: the force pass then visits all its spheres.
 bool reaches_a_wall(const SystemState& state, std::size_t b) {
   const double reach = state.shapes[state.bodies.shape[b]].bounding_radius;
@@ -48,11 +55,7 @@ void SphereFrames::update(const SystemState& state, std::size_t begin_body, std:
 void SphereFrames::update_offsets(const SystemState& state, std::size_t b, int begin, int end) {
   const Shape& shape = state.shapes[state.bodies.shape[b]];
   const Mat3 rotation = state.bodies.orientation[b].toRotationMatrix();
-  for (int k = begin; k < end; ++k) {
-    const Sphere& s = shape.spheres[sphere_in_shape[k]];
-    const Vec3 d = rotation * s.centre;
-    offset[k] = {d.x(), d.y(), d.z(), s.radius};
-  }
+  for (int k = begin; k < end; ++k) offset[k] = rotated(shape.spheres[sphere_in_shape[k]], rotation);
 }
 
 void SphereFrames::update_listed(const SystemState& state, std::size_t begin_body, std::size_t end_body,
@@ -70,11 +73,8 @@ void SphereFrames::update_listed(const SystemState& state, std::size_t begin_bod
         update_offsets(state, b, first[b], first[b + 1]);
       } else if (it != listed_end) {
         const Mat3 rotation = bodies.orientation[b].toRotationMatrix();
-        for (auto k = it; k != listed_end; ++k) {
-          const Sphere& s = shape.spheres[sphere_in_shape[*k]];
-          const Vec3 d = rotation * s.centre;
-          offset[*k] = {d.x(), d.y(), d.z(), s.radius};
-        }
+        for (auto k = it; k != listed_end; ++k)
+          offset[*k] = rotated(shape.spheres[sphere_in_shape[*k]], rotation);
       }
     }
     it = listed_end;

@@ -112,7 +112,8 @@ class DistributedSimulation : public Engine {
   std::size_t ghost_contact_spheres() const { return frames_.offset.size() - static_cast<std::size_t>(frames_.first[owned_]); }
   std::size_t ghost_spheres_in_list() const {
     const std::vector<int>& listed = list_.listed_spheres;
-    return static_cast<std::size_t>(listed.end() - std::lower_bound(listed.begin(), listed.end(), frames_.first[owned_]));
+    const auto first_ghost = std::lower_bound(listed.begin(), listed.end(), frames_.first[owned_]);
+    return static_cast<std::size_t>(listed.end() - first_ghost);
   }
   /// Ghosts the list refers to (refreshed every step).
   std::size_t listed_ghosts() const {

@@ -196,7 +196,9 @@ int main(int argc, char** argv) {
     const double wrap = time_per_call(
         repeats, steps, [&] { bodies = state.bodies; }, [&] { wrap_into_box(state.box, bodies); });
     SphereFrames frames_copy = frames;
-    const double frame_time = time_per_call(repeats, steps, [] {}, [&] { frames_copy.update_listed(state, 0, state.bodies.size(), list.listed_spheres); });
+    const double frame_time = time_per_call(repeats, steps, [] {}, [&] {
+      frames_copy.update_listed(state, 0, state.bodies.size(), list.listed_spheres);
+    });
     const double rebuild_test = time_per_call(repeats, steps, [] {}, [&] { (void)list.needs_rebuild(state); });
     const std::int64_t build_calls = std::max<std::int64_t>(3, steps / 50);
     ContactList rebuilt = list;
