@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <csignal>
+#include <ctime>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -231,6 +232,7 @@ int run_case(const std::string& case_file, std::string output, const std::string
   std::signal(SIGUSR1, request_stop);  // what mpirun forwards to its ranks (SIGTERM ends them)
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
+  const std::clock_t cpu_start = std::clock();  // this process's CPU time: the cost on a shared machine
   auto last_checkpoint = start;
   auto last_progress = start - std::chrono::seconds(10);
   const std::int64_t first_step = sim.step_count();
@@ -323,7 +325,10 @@ int run_case(const std::string& case_file, std::string output, const std::string
   close_log();
   const Observation final_observation = sim.observe();  // collective
   const std::int64_t list_builds = sim.list_builds();   // the rebuilds are global decisions: every rank's count
-  const double candidates = sim.sum_over_ranks({static_cast<double>(sim.candidate_pairs())})[0];
+  const std::vector<double> summed = sim.sum_over_ranks(
+      {static_cast<double>(sim.candidate_pairs()),
+       static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC});  // collective
+  const double candidates = summed[0], cpu_seconds = summed[1];
   nlohmann::json protocol_result;
   if (!config.protocol.is_null()) protocol_result = driver->result(sim);  // collective
   if (!root) return 0;
@@ -338,6 +343,7 @@ int run_case(const std::string& case_file, std::string output, const std::string
       {"final_checkpoint", std::filesystem::path(final_checkpoint).filename().string()},
       {"performance",
        {{"wall_seconds_last_segment", seconds},
+       {"cpu_seconds_last_segment", cpu_seconds},  // summed over ranks
         {"ranks", ranks},
         {"steps_last_segment", done},
         {"steps_total", sim.step_count()},
