@@ -12,11 +12,12 @@ add_library(superdem_analysis STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/fig45_shear.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/fig4.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/fig5.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fidelity.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/figure_main.cpp)
 target_include_directories(superdem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(superdem_analysis PUBLIC superdem_lib)
 
-foreach(fig fig1 fig2 fig3 fig4 fig5)
+foreach(fig fig1 fig2 fig3 fig4 fig5 fidelity)
   add_executable(superdem-${fig} ${CMAKE_CURRENT_SOURCE_DIR}/${fig}_main.cpp)
   target_link_libraries(superdem-${fig} PRIVATE superdem_analysis)
 endforeach()
@@ -28,8 +29,10 @@ if(TARGET superdem_unit_tests)
     SUPERDEM_FIG2_BINARY="$<TARGET_FILE:superdem-fig2>"
     SUPERDEM_FIG3_BINARY="$<TARGET_FILE:superdem-fig3>"
     SUPERDEM_FIG4_BINARY="$<TARGET_FILE:superdem-fig4>"
-    SUPERDEM_FIG5_BINARY="$<TARGET_FILE:superdem-fig5>")
-  add_dependencies(superdem_unit_tests superdem-fig2 superdem-fig3 superdem-fig4 superdem-fig5)
+    SUPERDEM_FIG5_BINARY="$<TARGET_FILE:superdem-fig5>"
+    SUPERDEM_FIDELITY_BINARY="$<TARGET_FILE:superdem-fidelity>")
+  add_dependencies(superdem_unit_tests superdem-fig2 superdem-fig3 superdem-fig4 superdem-fig5
+    superdem-fidelity)
   # `superdem figures` (run by the unit tests) runs superdem-fig1 too, which runs the renderer.
   add_dependencies(superdem_unit_tests superdem-fig1)
   if(TARGET superdem-render)

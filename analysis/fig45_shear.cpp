@@ -94,6 +94,11 @@ ShearCase read_shear_case(const IndexedCase& entry, const json& result, RateChoi
   c.mu_tilde_bulk = number_at(shear, "/bulk/mu/mean", file, prefix);
   c.mu_tilde_bulk_error = number_at(shear, "/bulk/mu/error", file, prefix);
   c.steady = bool_at(shear, json::json_pointer("/steady_state/detected"), file, "/shear/steady_state/detected");
+  if (result.contains("bodies")) c.bodies = static_cast<long>(number_at(result, "/bodies", file, ""));
+  if (result.contains("spheres")) c.spheres = static_cast<long>(number_at(result, "/spheres", file, ""));
+  if (result["case"].contains("dt") && result["case"].contains("contact_time"))
+    c.dt_over_contact_time = number_at(result, "/case/dt", file, "") / number_at(result, "/case/contact_time", file, "");
+  if (result.contains("performance")) c.performance = result["performance"];
   // Values a fit cannot use are damage, not data (a finished run always has them).
   if (!(c.inertial_number > 0.0))
     throw Error(file + ": /shear/inertial_number", fmt::format("I = {} is not positive", c.inertial_number));

@@ -55,6 +55,9 @@ struct ShearCase {
   double mu_tilde = 0.0, mu_tilde_error = 0.0;            ///< shear/mu (upper wall)
   double mu_tilde_bulk = 0.0, mu_tilde_bulk_error = 0.0;  ///< shear/bulk/mu
   bool steady = true;        ///< shear/steady_state/detected
+  long bodies = 0, spheres = 0;       ///< result.json's counts; 0 when the result does not say
+  double dt_over_contact_time = 0.0;  ///< /case/dt over /case/contact_time; 0 when not recorded
+  nlohmann::json performance;         ///< result.json's `performance`; null when absent
 };
 
 struct ShearResults {

@@ -124,6 +124,12 @@ CampaignResults read_campaign_results(const std::string& folder) {
     p.mu = number_at(result, "/case/contact/mu", file, "");
     p.seed = static_cast<long>(number_at(result, "/case/seed", file, ""));
     p.s = case_s(result, parameters, file);
+    if (result.contains("bodies")) p.bodies = static_cast<long>(number_at(result, "/bodies", file, ""));
+    if (result.contains("spheres")) p.spheres = static_cast<long>(number_at(result, "/spheres", file, ""));
+    if (result.contains("performance")) {
+      p.performance = result["performance"];
+      if (!p.performance.is_object()) throw Error(file + ": /performance", "is not an object");
+    }
     if (parameters.contains("mu") &&
         !(parameters["mu"].is_number() && std::abs(parameters["mu"].get<double>() - p.mu) < 1e-15))
       throw Error(file + ": /case/contact/mu",

@@ -29,6 +29,9 @@ struct PackingCase {
   double mu = 0.0;          ///< sphere friction coefficient, /case/contact/mu
   long seed = 1;            ///< /case/seed
   nlohmann::json packing;   ///< result.json's `packing` object (src/protocols/driver.cpp)
+  long bodies = 0;          ///< result.json's `bodies`; 0 when the result does not say
+  long spheres = 0;         ///< result.json's `spheres` (all bodies'); 0 when the result does not say
+  nlohmann::json performance;  ///< result.json's `performance` (run_command.cpp); null when absent
 };
 
 /// A case that is listed in the index but cannot be used, and why.

@@ -29,8 +29,9 @@ namespace fs = std::filesystem;
 
 /// The figures made by analysis binaries, in order: the rendered shapes and packings (1; its
 /// panel a needs no results, so it is made for every campaign), packings (2, 3), then flow
-/// (4, 5). superdem-fig1 finds the renderer itself (analysis/fig1.hpp).
-const std::vector<std::string> analysis_figures = {"fig1", "fig2", "fig3", "fig4", "fig5"};
+/// (4, 5), and the speed/accuracy chart of campaigns run at several fidelities (issue 10). superdem-fig1
+/// finds the renderer itself (analysis/fig1.hpp).
+const std::vector<std::string> analysis_figures = {"fig1", "fig2", "fig3", "fig4", "fig5", "fidelity"};
 
 /// The analysis binaries' exit code for "no data for this figure" (analysis/figure_main.hpp).
 constexpr int exit_no_data = 5;

@@ -96,15 +96,15 @@ TEST(AnalysisFigures, SuperdemFiguresRunsTheFlowFigures) {
   for (const char* f : {"/fig4/fig4.png", "/fig4/fig4.svg", "/fig4/fig4.csv", "/fig5/fig5.png", "/fig5/fig5.csv"})
     EXPECT_TRUE(std::filesystem::exists(out + f)) << f;
   // the shear campaign holds one packing: Figs. 2 and 3 are made from it too; Fig. 1's panel a
-  // needs no results
-  EXPECT_NE(text.find("5 made, 0 failed, 0 without data"), std::string::npos) << text;
+  // needs no results; no shape was run at two fidelities, so no speed/accuracy chart
+  EXPECT_NE(text.find("5 made, 0 failed, 1 without data"), std::string::npos) << text;
   // the packing fixture: the flow figures are skipped with a line each
   ASSERT_EQ(run_process({SUPERDEM_BINARY, "figures", fixture("campaign"), "-o", out + "_packings"}, log), 0)
       << read_text(log);
   text = read_text(log);
   EXPECT_NE(text.find("superdem figures: fig4: no data in"), std::string::npos) << text;
   EXPECT_NE(text.find("superdem figures: fig5: no data in"), std::string::npos) << text;
-  EXPECT_NE(text.find("3 made, 0 failed, 2 without data"), std::string::npos) << text;
+  EXPECT_NE(text.find("3 made, 0 failed, 3 without data"), std::string::npos) << text;
   EXPECT_FALSE(std::filesystem::exists(out + "_packings/fig4"));
   std::filesystem::remove_all(out);
   std::filesystem::remove_all(out + "_packings");
