@@ -18,7 +18,10 @@
 // are kept short (steps = 4e6 / N, 200 to 5000).
 //
 //   build-speed/scaling [--out DIR] [--repeats R] [--ns 100,200,...] [--ladder-bodies N]
-//                       [--rung FILE:s]... [--quick]
+//                       [--tiles k,AxBxC,...] [--rung FILE:s]... [--no-ladder] [--append]
+//
+// --append keeps the rows of DIR/scaling.csv that this run does not measure again (same series
+// and N), so that one point can be added without rerunning the chart; --ns '' runs no gas.
 //
 // Writes scaling.csv, scaling.gp and runs gnuplot (scaling.png, scaling.svg) in DIR.
 #include <sys/wait.h>
@@ -27,6 +30,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -130,9 +134,9 @@ Dense compress(const Rung& rung, std::int64_t n, double union_phi, int compress_
 }
 
 /// The anchors' jammed s = 6 packing (125 clumps of 229 spheres, z = 3.6, P a/kn = 5e-5) tiled
-/// k x k x k: the contact network of a real packing at any N (its tiles move alike, so the list
-/// rebuilds as often as in one tile).
-Dense tiled_anchor(int k) {
+/// k[0] x k[1] x k[2]: the contact network of a real packing at any N (its tiles move alike, so
+/// the list rebuilds as often as in one tile).
+Dense tiled_anchor(const std::array<int, 3>& k) {
   const std::string anchors = std::string(SUPERDEM_SOURCE_DIR) + "/../shared/anchors/lammps";
   const nlohmann::json j = {{"shapes", {{{"name", "s6"}, {"file", anchors + "/clumps/superball_s6.txt"}, {"mass", "file"}}}},
                             {"start", {{"file", anchors + "/states/bodies_s6.dense.txt"}, {"shape", "s6"}}},
@@ -146,11 +150,11 @@ Dense tiled_anchor(int k) {
   d.settings = c.settings;
   d.state = one;
   d.state.bodies = Bodies();
-  d.state.box.length = one.box.length * k;
+  d.state.box.length = one.box.length.cwiseProduct(Vec3(k[0], k[1], k[2]));
   std::int64_t id = 1;
-  for (int a = 0; a < k; ++a)
-    for (int b = 0; b < k; ++b)
-      for (int e = 0; e < k; ++e)
+  for (int a = 0; a < k[0]; ++a)
+    for (int b = 0; b < k[1]; ++b)
+      for (int e = 0; e < k[2]; ++e)
         for (std::size_t i = 0; i < one.bodies.size(); ++i)
           d.state.bodies.add(id++, 0, one.bodies.position[i] + one.box.length.cwiseProduct(Vec3(a, b, e)),
                              one.bodies.orientation[i], one.bodies.velocity[i], one.bodies.angular_momentum[i]);
@@ -243,6 +247,64 @@ std::vector<std::int64_t> parse_list(const std::string& text) {
   return out;
 }
 
+/// "k" (k x k x k) or "AxBxC", comma-separated.
+std::vector<std::array<int, 3>> parse_tiles(const std::string& text) {
+  std::vector<std::array<int, 3>> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    int a = 0, b = 0, c = 0;
+    if (std::sscanf(item.c_str(), "%dx%dx%d", &a, &b, &c) == 3) out.push_back({a, b, c});
+    else if (std::sscanf(item.c_str(), "%d", &a) == 1) out.push_back({a, a, a});
+    if (out.empty() || out.back()[0] < 1 || out.back()[1] < 1 || out.back()[2] < 1)
+      throw Error("--tiles", "expected k or AxBxC (positive), got " + item);
+  }
+  return out;
+}
+
+/// The rows of an earlier scaling.csv in DIR that this run does not measure again (same series
+/// and N; every ladder row when the ladder runs), merged with this run's: --append.
+std::string merged_csv(const std::string& path, const std::string& header, const std::vector<std::string>& fresh,
+                       bool ladder_runs) {
+  std::vector<std::pair<std::string, std::string>> lines;  // (series, line)
+  auto key = [](const std::string& line) {
+    std::stringstream in(line);
+    std::string series, clump, s, spheres, exposed, bodies;
+    std::getline(in, series, ',');
+    std::getline(in, clump, ',');
+    std::getline(in, s, ',');
+    std::getline(in, spheres, ',');
+    std::getline(in, exposed, ',');
+    std::getline(in, bodies, ',');
+    return std::make_pair(series, bodies.empty() ? 0LL : std::stoll(bodies));
+  };
+  std::ifstream old(path);
+  std::string line;
+  std::getline(old, line);  // the header
+  while (std::getline(old, line)) {
+    const auto k = key(line);
+    const bool replaced = (ladder_runs && k.first == "ladder") ||
+                          std::any_of(fresh.begin(), fresh.end(), [&](const std::string& f) {
+                            return k.first != "ladder" && key(f) == k;
+                          });
+    if (!replaced) lines.push_back({k.first, line});
+  }
+  for (const std::string& f : fresh) lines.push_back({key(f).first, f});
+  // Series in their order of first appearance; N and N-anchor rows by N, the ladder as listed.
+  std::vector<std::string> order;
+  for (const auto& l : lines)
+    if (std::find(order.begin(), order.end(), l.first) == order.end()) order.push_back(l.first);
+  std::stable_sort(lines.begin(), lines.end(), [&](const auto& a, const auto& b) {
+    const auto ia = std::find(order.begin(), order.end(), a.first) - order.begin();
+    const auto ib = std::find(order.begin(), order.end(), b.first) - order.begin();
+    if (ia != ib) return ia < ib;
+    return a.first != "ladder" && key(a.second).second < key(b.second).second;
+  });
+  std::string text = header;
+  for (const auto& l : lines) text += l.second + "\n";
+  return text;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -254,7 +316,8 @@ int main(int argc, char** argv) {
   const Rung n_rung = {src + "/clumps/s6_f0.95.txt", 6};
   // Union packing fraction of every compressed state: phi = 0.60 for s6_f0.95 (fill 0.952).
   const double union_phi = 0.6 * clump_fill(n_rung.file);
-  std::vector<int> tiles = {1, 2, 3, 4, 5};
+  std::vector<std::array<int, 3>> tiles = {{1, 1, 1}, {2, 2, 2}, {3, 3, 3}, {4, 4, 4}, {5, 5, 5}, {4, 5, 8}};
+  bool append = false, no_ladder = false;
   std::vector<Rung> ladder;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
@@ -266,10 +329,9 @@ int main(int argc, char** argv) {
     else if (a == "--repeats") repeats = std::stoi(value());
     else if (a == "--ns") ns = parse_list(value());
     else if (a == "--ladder-bodies") ladder_bodies = std::stoll(value());
-    else if (a == "--tiles") {
-      tiles.clear();
-      for (std::int64_t t : parse_list(value())) tiles.push_back(static_cast<int>(t));
-    }
+    else if (a == "--tiles") tiles = parse_tiles(value());
+    else if (a == "--append") append = true;
+    else if (a == "--no-ladder") no_ladder = true;
     else if (a == "--compress-steps") compress_steps = std::stoi(value());
     else if (a == "--relax-steps") relax_steps = std::stoi(value());
     else if (a == "--rung") {
@@ -282,7 +344,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (ladder.empty())
+  if (ladder.empty() && !no_ladder)
     ladder = {{src + "/clumps/s6_f0.95.txt", 6}, {src + "/clumps/s6_f0.9633.txt", 6}, {src + "/clumps/s3_f0.95.txt", 3},
               {src + "/clumps/s3_f0.976.txt", 3}};
   std::filesystem::create_directories(out);
@@ -294,7 +356,7 @@ int main(int argc, char** argv) {
     const Dense d = compress(n_rung, n, union_phi, compress_steps, relax_steps);
     rows.push_back(measure("N", n_rung, n, repeats, d));
   }
-  for (int k : tiles) {
+  for (const std::array<int, 3>& k : tiles) {
     const Dense d = tiled_anchor(k);
     rows.push_back(measure("N-anchor", {"superball_s6", 6}, static_cast<std::int64_t>(d.state.bodies.size()), repeats, d));
   }
@@ -304,14 +366,21 @@ int main(int argc, char** argv) {
     rows.push_back(measure("ladder", rung, ladder_bodies, repeats, d));
   }
   {
-    std::ofstream csv(out + "/scaling.csv");
-    csv << "series,clump,s,spheres_per_body,exposed_spheres,bodies,steps,steps_per_second,body_steps_per_second,"
-           "sphere_steps_per_second,phi,z,candidate_pairs,list_builds,compress_seconds\n";
+    const std::string header =
+        "series,clump,s,spheres_per_body,exposed_spheres,bodies,steps,steps_per_second,body_steps_per_second,"
+        "sphere_steps_per_second,phi,z,candidate_pairs,list_builds,compress_seconds\n";
+    std::vector<std::string> fresh;
     for (const Row& r : rows)
-      csv << fmt::format("{},{},{:g},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.4f},{:.3f},{},{},{:.1f}\n", r.series, r.clump,
-                         r.s, r.spheres, r.contact_spheres, r.bodies, r.steps, r.steps_per_second,
-                         r.steps_per_second * r.bodies, r.steps_per_second * r.bodies * r.spheres, r.phi, r.z,
-                         r.candidates, r.builds, r.compress_seconds);
+      fresh.push_back(fmt::format("{},{},{:g},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.4f},{:.3f},{},{},{:.1f}", r.series,
+                                  r.clump, r.s, r.spheres, r.contact_spheres, r.bodies, r.steps, r.steps_per_second,
+                                  r.steps_per_second * r.bodies, r.steps_per_second * r.bodies * r.spheres, r.phi, r.z,
+                                  r.candidates, r.builds, r.compress_seconds));
+    const std::string path = out + "/scaling.csv";
+    std::string text = header;
+    if (append) text = merged_csv(path, header, fresh, !ladder.empty());
+    else
+      for (const std::string& f : fresh) text += f + "\n";
+    std::ofstream(path) << text;
   }
   write_plot(out, std::filesystem::path(n_rung.file).stem().string(), ladder_bodies);
   const int rc = run_in_folder({"gnuplot", "scaling.gp"}, out);
