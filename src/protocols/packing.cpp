@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
+
 #include "io/error.hpp"
 #include "io/json_reader.hpp"
 
@@ -64,6 +66,20 @@ double affine_bulk_modulus(const Engine& sim) {
 
 }  // namespace
 
+double stress_isotropy(const Mat3& virial) {
+  // Symmetrised: friction makes the virial slightly asymmetric.
+  const Eigen::SelfAdjointEigenSolver<Mat3> principal(0.5 * (virial + virial.transpose()), Eigen::EigenvaluesOnly);
+  const double mean = principal.eigenvalues().sum() / 3.0;
+  return mean > 0.0 ? principal.eigenvalues().minCoeff() / mean : 0.0;
+}
+
+double controlled_pressure(const Mat3& virial, double volume_times_kn, double isotropy) {
+  const double mean = virial.trace() / (3.0 * volume_times_kn);
+  if (isotropy <= 0.0 || mean <= 0.0 || stress_isotropy(virial) >= isotropy) return mean;
+  const Eigen::SelfAdjointEigenSolver<Mat3> principal(0.5 * (virial + virial.transpose()), Eigen::EigenvaluesOnly);
+  return std::max(0.0, principal.eigenvalues().minCoeff() / volume_times_kn);
+}
+
 void PackingProtocol::probe(const Engine& sim) {
   // The packing is at rest (or as near as relax_time allows): P_c decides the next box.
   ++probes_;
@@ -107,7 +123,7 @@ bool PackingProtocol::advance(Engine& sim) {
     sim.step(k + 1 == settings_.measure_every);
   }
   const ContactTotals& totals = sim.last_totals();
-  pressure_ = totals.virial.trace() / (3.0 * sim.box().volume()) / sim.settings().contact.kn;
+  pressure_ = controlled_pressure(totals.virial, sim.box().volume() * sim.settings().contact.kn, settings_.isotropy);
   const double kinetic = global_kinetic_energy(sim).total();
   const double elapsed = sim.time() - phase_started_;
   if (sim.time() > settings_.max_time)
@@ -168,6 +184,7 @@ bool PackingProtocol::judge(const Engine& sim) {
   worst_torque = sim.max_over_ranks(worst_torque);
   const double kinetic_ratio = o.elastic_energy > 0 ? o.kinetic.total() / o.elastic_energy : INFINITY;
   const double force_ratio = mean_normal > 0 ? worst_force / mean_normal : INFINITY;
+  const double isotropy = stress_isotropy(sim.last_totals().virial);
   audit_ = {{"time", sim.time()},
             {"pressure", o.pressure / sim.settings().contact.kn},
             {"contact_pressure", pressure_},
@@ -177,15 +194,18 @@ bool PackingProtocol::judge(const Engine& sim) {
             {"max_net_force_over_mean_contact_force", force_ratio},
             {"max_net_torque", worst_torque},
             {"mean_contact_normal_force", mean_normal},
+            {"isotropy", isotropy},
             {"probes", probes_},
             {"criteria",
              {{"target_pressure", settings_.target_pressure},
               {"tolerance", settings_.tolerance},
               {"kinetic_fraction", settings_.kinetic_fraction},
               {"force_fraction", settings_.force_fraction},
+              {"isotropy", settings_.isotropy},
               {"hold_time_drag_off", settings_.hold_time}}}};
   return std::abs(pressure_ / settings_.target_pressure - 1.0) <= settings_.tolerance &&
-         kinetic_ratio <= settings_.kinetic_fraction && force_ratio <= settings_.force_fraction;
+         kinetic_ratio <= settings_.kinetic_fraction && force_ratio <= settings_.force_fraction &&
+         isotropy >= settings_.isotropy;
 }
 
 nlohmann::json PackingProtocol::state_json() const {
@@ -246,6 +266,7 @@ PackingSettings read_packing_settings(const nlohmann::json& object, const std::s
   s.hold_time = r.number_or("hold_time", s.hold_time, 0.0, 1e9);
   s.kinetic_fraction = r.number_or("kinetic_fraction", s.kinetic_fraction, 0.0, 1e9);
   s.force_fraction = r.number_or("force_fraction", s.force_fraction, 0.0, 1e9);
+  s.isotropy = r.number_or("isotropy", s.isotropy, 0.0, 1.0);
   s.measure_every = r.integer_or("measure_every", s.measure_every, 1, 1'000'000);
   s.max_time = r.number_or("max_time", s.max_time, 0.0, 1e12);
   r.finish();
@@ -266,6 +287,7 @@ nlohmann::json packing_settings_json(const PackingSettings& s) {
           {"hold_time", s.hold_time},
           {"kinetic_fraction", s.kinetic_fraction},
           {"force_fraction", s.force_fraction},
+          {"isotropy", s.isotropy},
           {"measure_every", s.measure_every},
           {"max_time", s.max_time}};
 }

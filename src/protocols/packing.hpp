@@ -37,7 +37,16 @@
 ///     `hold_time` (drag can make an unjammed packing look static); the state is done when P_c
 ///     is still within the tolerance, the kinetic energy is below `kinetic_fraction` of the
 ///     elastic energy and the largest net force on a body below `force_fraction` of the mean
-///     contact force; otherwise the search goes on from the pressure it found.
+///     contact force and the contact stress is isotropic (its smallest principal value at least
+///     `isotropy` of the mean, a third of the trace); otherwise the search goes on from the
+///     pressure it found. The isotropy test is there because a near-cube packing can reach the
+///     target pressure held by one column of bodies along one axis, touching its own periodic
+///     image, with the other 90% of the bodies loose (measured: 100 frictionless 229-sphere
+///     s = 6 clumps, sigma_yy / sigma_xx = 6e-5, 14 body contacts). Such a state is not jammed:
+///     whenever the contact stress is that anisotropic, the pressure the protocol steers by
+///     (P_c, every phase) is its smallest principal value instead of the mean (the pressure
+///     across the column, near zero), so the search compresses on until the packing holds the
+///     load in every direction (controlled_pressure).
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -61,11 +70,22 @@ struct PackingSettings {
   double hold_time = 2.0;          ///< the drag-off test, in time units
   double kinetic_fraction = 1e-3;  ///< KE / elastic energy at the end, at most
   double force_fraction = 1e-2;    ///< max |net force| / mean |contact normal force| at the end, at most
+  /// smallest principal contact stress / its mean at the end, at least (191 packings of the
+  /// fidelity campaign: 0.68 to 1 when jammed, 0.0 for the one column)
+  double isotropy = 0.5;
   std::int64_t measure_every = 20; ///< steps between measurements
   double max_time = 1e4;           ///< give up (an error) after this simulated time
 };
 
 enum class PackingPhase { compress, relax, hold, done };
+
+/// The smallest principal value of a contact virial (symmetrised) over its mean: 1 isotropic,
+/// 0 for stress along one axis only; 0 when the mean is not positive.
+double stress_isotropy(const Mat3& virial);
+
+/// The pressure the packing protocol steers by, in kn/a: the mean principal contact stress
+/// (trace / 3V / kn), or its smallest principal value when stress_isotropy < `isotropy`.
+double controlled_pressure(const Mat3& virial, double volume_times_kn, double isotropy);
 
 class PackingProtocol {
  public:
