@@ -91,6 +91,14 @@ void PackingProtocol::probe(const Engine& sim) {
     return;
   }
   jammed_ = true;
+  if (isotropy_ < settings_.isotropy) {
+    // Jammed across a column that carries far more along its axis: isotropic compression cannot
+    // even that out. Open the box by one stage, so that the column comes apart, and search again.
+    previous_.reset();
+    under_target_ = 0;
+    target_log_length_ = here + settings_.stage_strain;
+    return;
+  }
   const double bulk = affine_bulk_modulus(sim);
   double modulus = bulk;
   if (previous_ && previous_->first != here && previous_->second > 1e-3 * target) {
@@ -124,6 +132,7 @@ bool PackingProtocol::advance(Engine& sim) {
   }
   const ContactTotals& totals = sim.last_totals();
   pressure_ = controlled_pressure(totals.virial, sim.box().volume() * sim.settings().contact.kn, settings_.isotropy);
+  isotropy_ = stress_isotropy(totals.virial);
   const double kinetic = global_kinetic_energy(sim).total();
   const double elapsed = sim.time() - phase_started_;
   if (sim.time() > settings_.max_time)

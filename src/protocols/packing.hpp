@@ -46,7 +46,9 @@
 ///     whenever the contact stress is that anisotropic, the pressure the protocol steers by
 ///     (P_c, every phase) is its smallest principal value instead of the mean (the pressure
 ///     across the column, near zero), so the search compresses on until the packing holds the
-///     load in every direction (controlled_pressure).
+///     load in every direction (controlled_pressure). A probe that finds the packing jammed across
+///     such a column (P_c, the smallest principal stress, above a thousandth of the target) opens
+///     the box by one stage, so that the column comes apart, and the search starts again.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -114,6 +116,7 @@ class PackingProtocol {
   void start(PackingPhase phase, const Engine& sim);
   void probe(const Engine& sim);
   bool judge(const Engine& sim);
+  double isotropy_ = 1.0;  ///< stress_isotropy of the last measurement (recomputed in every advance)
   PackingSettings settings_;
   PackingPhase phase_ = PackingPhase::compress;
   double pressure_ = 0.0;                  ///< P_c of the last measurement
