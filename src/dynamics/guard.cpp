@@ -156,7 +156,12 @@ std::optional<GuardViolation> find_deep_overlap(const Simulation& sim, const Gua
   std::int64_t worst_candidate = -1;
   int worst_wall = -1, worst_wall_sphere = -1;
   const PeriodicImages images(state.box);
+  // Only the candidates that touched in the last force evaluation can overlap: the positions
+  // are those it was evaluated at (the check runs between steps), so the others are skipped
+  // (55,200 candidates, 3,517 touching in the dense s = 3 scene).
+  const std::int64_t evaluated = state.step;
   for (std::size_t c = 0; c < list.sphere_a.size(); ++c) {
+    if (list.last_touch[c] != evaluated) continue;
     const BodyPair& bp = list.body_pairs[list.pair_of[c]];
     const SphereOffset& a = offset[list.sphere_a[c]];
     const SphereOffset& b = offset[list.sphere_b[c]];

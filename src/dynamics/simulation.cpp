@@ -105,11 +105,11 @@ void Simulation::check_box_reach() const {
 ContactTotals Simulation::evaluate_unchanged(std::vector<ContactRecord>* records) const {
   // The force pass on copies, tagged as the next evaluation so that live springs count, with
   // springs not advanced: measuring changes nothing.
-  SystemState copy = state_;
-  ContactList list = list_;
-  WallContacts walls = wall_contacts_;
-  return compute_forces(copy, frames_, list, walls, settings_.contact, settings_.dt, state_.step + 1,
-                        {.update_springs = false, .observe = true, .records = records}, scratch_);
+  measure_state_ = state_;
+  measure_list_ = list_;
+  measure_walls_ = wall_contacts_;
+  return compute_forces(measure_state_, frames_, measure_list_, measure_walls_, settings_.contact, settings_.dt,
+                        state_.step + 1, {.update_springs = false, .observe = true, .records = records}, scratch_);
 }
 
 Observation Simulation::observe() const {

@@ -445,11 +445,12 @@ void DistributedSimulation::scale_box(const Vec3& factor) {
 ContactTotals DistributedSimulation::evaluate_unchanged(std::vector<ContactRecord>* records) const {
   // Between steps the owned bodies have had their second half kick, the ghosts not yet (they
   // hold the velocities of the force evaluation): bring the copies' ghosts up to date first.
-  SystemState copy = state_;
-  refresh_ghosts(copy.bodies);
-  ContactList list = list_;
-  WallContacts walls = wall_contacts_;
-  return compute_forces(copy, frames_, list, walls, settings_.contact, settings_.dt, state_.step + 1,
+  measure_state_ = state_;
+  refresh_ghosts(measure_state_.bodies);
+  measure_list_ = list_;
+  measure_walls_ = wall_contacts_;
+  return compute_forces(measure_state_, frames_, measure_list_, measure_walls_, settings_.contact, settings_.dt,
+                        state_.step + 1,
                         {.update_springs = false, .observe = true, .records = records, .owned = &owned_mask_},
                         scratch_);
 }

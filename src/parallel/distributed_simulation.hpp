@@ -173,6 +173,12 @@ class DistributedSimulation : public Engine {
   ContactList list_;
   WallContacts wall_contacts_;
   mutable ForceScratch scratch_;
+  // The copies evaluate_unchanged measures on, kept between calls: assigning into them reuses
+  // their memory (a fresh copy per call allocated and page-faulted the whole list and state:
+  // 0.4-0.9 ms of the guard's 1 ms check on the 2,048-sphere gas, against 60 us when reused).
+  mutable SystemState measure_state_;
+  mutable ContactList measure_list_;
+  mutable WallContacts measure_walls_;
   ContactTotals last_totals_;
 
   std::vector<Vec3> built_unwrapped_;   ///< owned bodies at the last rebuild
