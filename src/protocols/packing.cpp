@@ -73,13 +73,6 @@ double stress_isotropy(const Mat3& virial) {
   return mean > 0.0 ? principal.eigenvalues().minCoeff() / mean : 0.0;
 }
 
-double controlled_pressure(const Mat3& virial, double volume_times_kn, double isotropy) {
-  const double mean = virial.trace() / (3.0 * volume_times_kn);
-  if (isotropy <= 0.0 || mean <= 0.0 || stress_isotropy(virial) >= isotropy) return mean;
-  const Eigen::SelfAdjointEigenSolver<Mat3> principal(0.5 * (virial + virial.transpose()), Eigen::EigenvaluesOnly);
-  return std::max(0.0, principal.eigenvalues().minCoeff() / volume_times_kn);
-}
-
 void PackingProtocol::probe(const Engine& sim) {
   // The packing is at rest (or as near as relax_time allows): P_c decides the next box.
   ++probes_;
@@ -91,9 +84,11 @@ void PackingProtocol::probe(const Engine& sim) {
     return;
   }
   jammed_ = true;
-  if (isotropy_ < settings_.isotropy) {
-    // Jammed across a column that carries far more along its axis: isotropic compression cannot
-    // even that out. Open the box by one stage, so that the column comes apart, and search again.
+  if (column_) {
+    // The hold found the target pressure carried along one axis only (judge): isotropic
+    // compression cannot even that out. Open the box by one stage, so that the column comes
+    // apart, and search again.
+    column_ = false;
     previous_.reset();
     under_target_ = 0;
     target_log_length_ = here + settings_.stage_strain;
@@ -131,8 +126,7 @@ bool PackingProtocol::advance(Engine& sim) {
     sim.step(k + 1 == settings_.measure_every);
   }
   const ContactTotals& totals = sim.last_totals();
-  pressure_ = controlled_pressure(totals.virial, sim.box().volume() * sim.settings().contact.kn, settings_.isotropy);
-  isotropy_ = stress_isotropy(totals.virial);
+  pressure_ = totals.virial.trace() / (3.0 * sim.box().volume()) / sim.settings().contact.kn;
   const double kinetic = global_kinetic_energy(sim).total();
   const double elapsed = sim.time() - phase_started_;
   if (sim.time() > settings_.max_time)
@@ -212,9 +206,9 @@ bool PackingProtocol::judge(const Engine& sim) {
               {"force_fraction", settings_.force_fraction},
               {"isotropy", settings_.isotropy},
               {"hold_time_drag_off", settings_.hold_time}}}};
+  column_ = isotropy < settings_.isotropy;
   return std::abs(pressure_ / settings_.target_pressure - 1.0) <= settings_.tolerance &&
-         kinetic_ratio <= settings_.kinetic_fraction && force_ratio <= settings_.force_fraction &&
-         isotropy >= settings_.isotropy;
+         kinetic_ratio <= settings_.kinetic_fraction && force_ratio <= settings_.force_fraction && !column_;
 }
 
 nlohmann::json PackingProtocol::state_json() const {

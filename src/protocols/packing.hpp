@@ -43,12 +43,11 @@
 ///     target pressure held by one column of bodies along one axis, touching its own periodic
 ///     image, with the other 90% of the bodies loose (measured: 100 frictionless 229-sphere
 ///     s = 6 clumps, sigma_yy / sigma_xx = 6e-5, 14 body contacts). Such a state is not jammed:
-///     whenever the contact stress is that anisotropic, the pressure the protocol steers by
-///     (P_c, every phase) is its smallest principal value instead of the mean (the pressure
-///     across the column, near zero), so the search compresses on until the packing holds the
-///     load in every direction (controlled_pressure). A probe that finds the packing jammed across
-///     such a column (P_c, the smallest principal stress, above a thousandth of the target) opens
-///     the box by one stage, so that the column comes apart, and the search starts again.
+///     the probe after a hold that failed on isotropy opens the box by one stage, so that the
+///     column comes apart, and the search starts again. Only the hold tests it: near jamming the
+///     stress of a 100-body packing is anisotropic by chance, and steering by its smallest
+///     principal value there kept one s = 6 packing cycling at the jamming point (tried, t > 3600
+///     against 161 without).
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -85,9 +84,6 @@ enum class PackingPhase { compress, relax, hold, done };
 /// 0 for stress along one axis only; 0 when the mean is not positive.
 double stress_isotropy(const Mat3& virial);
 
-/// The pressure the packing protocol steers by, in kn/a: the mean principal contact stress
-/// (trace / 3V / kn), or its smallest principal value when stress_isotropy < `isotropy`.
-double controlled_pressure(const Mat3& virial, double volume_times_kn, double isotropy);
 
 class PackingProtocol {
  public:
@@ -116,7 +112,7 @@ class PackingProtocol {
   void start(PackingPhase phase, const Engine& sim);
   void probe(const Engine& sim);
   bool judge(const Engine& sim);
-  double isotropy_ = 1.0;  ///< stress_isotropy of the last measurement (recomputed in every advance)
+  bool column_ = false;  ///< the last judge() found the stress anisotropic (below `isotropy`); read by the next probe
   PackingSettings settings_;
   PackingPhase phase_ = PackingPhase::compress;
   double pressure_ = 0.0;                  ///< P_c of the last measurement

@@ -42,23 +42,17 @@ TEST(PackingProtocol, StateRoundTripsThroughJsonAfterRealProbes) {
   EXPECT_THROW(restored.restore({{"phase", "sideways"}}), Error);
 }
 
-TEST(PackingProtocol, AColumnAlongOneAxisIsNotJammedItsTransversePressureSteers) {
-  const double vk = 2.0;  // volume x kn
-  // Isotropic: the mean, unchanged.
-  const Mat3 iso = Mat3(Vec3(1.0, 1.0, 1.0).asDiagonal());
-  EXPECT_DOUBLE_EQ(stress_isotropy(iso), 1.0);
-  EXPECT_DOUBLE_EQ(controlled_pressure(iso, vk, 0.5), 0.5);
-  // 0.8 of the mean in the weakest direction: still steered by the mean.
-  const Mat3 mild = Mat3(Vec3(1.2, 0.8, 1.0).asDiagonal());
-  EXPECT_NEAR(stress_isotropy(mild), 0.8, 1e-12);
-  EXPECT_DOUBLE_EQ(controlled_pressure(mild, vk, 0.5), 0.5);
+TEST(PackingProtocol, StressIsotropyIsTheSmallestPrincipalStressOverTheMean) {
+  EXPECT_DOUBLE_EQ(stress_isotropy(Mat3(Vec3(1.0, 1.0, 1.0).asDiagonal())), 1.0);
+  EXPECT_NEAR(stress_isotropy(Mat3(Vec3(1.2, 0.8, 1.0).asDiagonal())), 0.8, 1e-12);
   // The measured column (s = 6, 229 spheres, seed 7 of the fidelity campaign): sigma_xx 5.886,
-  // sigma_yy 3.6e-4, sigma_zz 2.4e-5, rotated so that the axis is not a coordinate axis.
+  // sigma_yy 3.6e-4, sigma_zz 2.4e-5, rotated so that the axis is not a coordinate axis, plus
+  // a small antisymmetric part (friction), which does not count.
   const Mat3 column_axes = Mat3(Vec3(5.886, 3.6e-4, 2.4e-5).asDiagonal());
   const Mat3 r = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
-  const Mat3 column = r * column_axes * r.transpose();
+  Mat3 column = r * column_axes * r.transpose();
+  column(0, 1) += 1e-3;
+  column(1, 0) -= 1e-3;
   EXPECT_NEAR(stress_isotropy(column), 2.4e-5 / (5.88638 / 3.0), 1e-9);
-  EXPECT_NEAR(controlled_pressure(column, vk, 0.5), 2.4e-5 / vk, 1e-12);
-  // isotropy 0 switches the test off
-  EXPECT_NEAR(controlled_pressure(column, vk, 0.0), column.trace() / (3.0 * vk), 1e-15);
+  EXPECT_DOUBLE_EQ(stress_isotropy(Mat3::Zero()), 0.0);
 }
