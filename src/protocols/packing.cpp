@@ -8,6 +8,8 @@
 
 #include "io/error.hpp"
 #include "io/json_reader.hpp"
+#include "measure/body_contacts.hpp"
+#include "measure/packing.hpp"
 
 namespace superdem {
 
@@ -85,9 +87,9 @@ void PackingProtocol::probe(const Engine& sim) {
   }
   jammed_ = true;
   if (column_) {
-    // The hold found the target pressure carried along one axis only (judge): isotropic
-    // compression cannot even that out. Open the box by one stage, so that the column comes
-    // apart, and search again.
+    // The hold found the target pressure carried by a few chains, most bodies rattling (judge):
+    // a column along one axis. Open the box by one stage, so that it comes apart, and search
+    // again.
     column_ = false;
     previous_.reset();
     under_target_ = 0;
@@ -188,6 +190,10 @@ bool PackingProtocol::judge(const Engine& sim) {
   const double kinetic_ratio = o.elastic_energy > 0 ? o.kinetic.total() / o.elastic_energy : INFINITY;
   const double force_ratio = mean_normal > 0 ? worst_force / mean_normal : INFINITY;
   const double isotropy = stress_isotropy(sim.last_totals().virial);
+  // The rigid backbone: the bodies left when the rattlers are removed (the result's rule).
+  const Coordination c = coordination(sim.snapshot(), group_body_contacts(contacts),
+                                      RattlerRule::for_friction(sim.settings().contact.mu));
+  const double backbone = 1.0 - c.rattler_fraction;
   audit_ = {{"time", sim.time()},
             {"pressure", o.pressure / sim.settings().contact.kn},
             {"contact_pressure", pressure_},
@@ -197,16 +203,17 @@ bool PackingProtocol::judge(const Engine& sim) {
             {"max_net_force_over_mean_contact_force", force_ratio},
             {"max_net_torque", worst_torque},
             {"mean_contact_normal_force", mean_normal},
-            {"isotropy", isotropy},
+            {"stress_isotropy", isotropy},
+            {"backbone_fraction", backbone},
             {"probes", probes_},
             {"criteria",
              {{"target_pressure", settings_.target_pressure},
               {"tolerance", settings_.tolerance},
               {"kinetic_fraction", settings_.kinetic_fraction},
               {"force_fraction", settings_.force_fraction},
-              {"isotropy", settings_.isotropy},
+              {"backbone_fraction", settings_.backbone_fraction},
               {"hold_time_drag_off", settings_.hold_time}}}};
-  column_ = isotropy < settings_.isotropy;
+  column_ = backbone < settings_.backbone_fraction;
   return std::abs(pressure_ / settings_.target_pressure - 1.0) <= settings_.tolerance &&
          kinetic_ratio <= settings_.kinetic_fraction && force_ratio <= settings_.force_fraction && !column_;
 }
@@ -269,7 +276,7 @@ PackingSettings read_packing_settings(const nlohmann::json& object, const std::s
   s.hold_time = r.number_or("hold_time", s.hold_time, 0.0, 1e9);
   s.kinetic_fraction = r.number_or("kinetic_fraction", s.kinetic_fraction, 0.0, 1e9);
   s.force_fraction = r.number_or("force_fraction", s.force_fraction, 0.0, 1e9);
-  s.isotropy = r.number_or("isotropy", s.isotropy, 0.0, 1.0);
+  s.backbone_fraction = r.number_or("backbone_fraction", s.backbone_fraction, 0.0, 1.0);
   s.measure_every = r.integer_or("measure_every", s.measure_every, 1, 1'000'000);
   s.max_time = r.number_or("max_time", s.max_time, 0.0, 1e12);
   r.finish();
@@ -290,7 +297,7 @@ nlohmann::json packing_settings_json(const PackingSettings& s) {
           {"hold_time", s.hold_time},
           {"kinetic_fraction", s.kinetic_fraction},
           {"force_fraction", s.force_fraction},
-          {"isotropy", s.isotropy},
+          {"backbone_fraction", s.backbone_fraction},
           {"measure_every", s.measure_every},
           {"max_time", s.max_time}};
 }

@@ -37,17 +37,16 @@
 ///     `hold_time` (drag can make an unjammed packing look static); the state is done when P_c
 ///     is still within the tolerance, the kinetic energy is below `kinetic_fraction` of the
 ///     elastic energy and the largest net force on a body below `force_fraction` of the mean
-///     contact force and the contact stress is isotropic (its smallest principal value at least
-///     `isotropy` of the mean, a third of the trace); otherwise the search goes on from the
-///     pressure it found. The isotropy test is there because a near-cube packing can reach the
-///     target pressure held by one column of bodies along one axis, touching its own periodic
-///     image, with the other 90% of the bodies loose (measured: 100 frictionless 229-sphere
-///     s = 6 clumps, sigma_yy / sigma_xx = 6e-5, 14 body contacts). Such a state is not jammed:
-///     the probe after a hold that failed on isotropy opens the box by one stage, so that the
-///     column comes apart, and the search starts again. Only the hold tests it: near jamming the
-///     stress of a 100-body packing is anisotropic by chance, and steering by its smallest
-///     principal value there kept one s = 6 packing cycling at the jamming point (tried, t > 3600
-///     against 161 without).
+///     contact force and at least `backbone_fraction` of the bodies are not rattlers (the
+///     result's rattler rule); otherwise the search goes on from the pressure it found. The
+///     backbone test is there because a near-cube packing can reach the target pressure held by
+///     one column of bodies along one axis, touching its own periodic image, with every body a
+///     rattler (measured: 100 frictionless 229-sphere s = 6 clumps, 14 body contacts, z = 0
+///     without rattlers, sigma_yy / sigma_xx = 6e-5). Such a state is not jammed: the probe
+///     after that hold opens the box by one stage, so that the column comes apart, and the
+///     search starts again. (A test on the stress's isotropy, tried first, rejected jammed
+///     packings too: a partly ordered 125-sphere s = 6 packing with z = 7.2 has principal
+///     stresses 0.52 : 1.82 : 3.56.)
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -71,9 +70,9 @@ struct PackingSettings {
   double hold_time = 2.0;          ///< the drag-off test, in time units
   double kinetic_fraction = 1e-3;  ///< KE / elastic energy at the end, at most
   double force_fraction = 1e-2;    ///< max |net force| / mean |contact normal force| at the end, at most
-  /// smallest principal contact stress / its mean at the end, at least (191 packings of the
-  /// fidelity campaign: 0.68 to 1 when jammed, 0.0 for the one column)
-  double isotropy = 0.5;
+  /// non-rattler fraction of the bodies at the end, at least (the fidelity campaign's jammed
+  /// packings: 0.65 to 1, the frictional ones lowest; the column: 0)
+  double backbone_fraction = 0.5;
   std::int64_t measure_every = 20; ///< steps between measurements
   double max_time = 1e4;           ///< give up (an error) after this simulated time
 };
@@ -112,7 +111,7 @@ class PackingProtocol {
   void start(PackingPhase phase, const Engine& sim);
   void probe(const Engine& sim);
   bool judge(const Engine& sim);
-  bool column_ = false;  ///< the last judge() found the stress anisotropic (below `isotropy`); read by the next probe
+  bool column_ = false;  ///< the last judge() found too few non-rattlers; read by the next probe
   PackingSettings settings_;
   PackingPhase phase_ = PackingPhase::compress;
   double pressure_ = 0.0;                  ///< P_c of the last measurement
