@@ -58,7 +58,7 @@ std::vector<FidelityPoint> reduce_fidelity(const CampaignResults& results) {
   };
   std::map<std::tuple<double, std::string, double>, Values> groups;
   for (const PackingCase& c : results.packings) {
-    if (fidelities[c.s].size() < 2) continue;
+    if (fidelities[c.s].size() < minimum_ladder) continue;
     if (c.bodies <= 0 || c.spheres <= 0)
       throw Error(c.result_file + ": /spheres", "missing: the sphere count of the case is needed");
     const double per_body = static_cast<double>(c.spheres) / static_cast<double>(c.bodies);

@@ -4,8 +4,11 @@
 /// each packing's cost, per shape and friction; and the rule the reduced campaigns use to choose
 /// their fidelity.
 ///
-/// A campaign feeds it when some shape has packings at two or more fidelities (the campaign's
-/// `fidelity` parameter; e.g. campaigns/fidelity_packing.json). Each point is the mean over the
+/// A campaign feeds it when some shape has packings at `minimum_ladder` (three) or more
+/// fidelities (the campaign's `fidelity` parameter; e.g. campaigns/fidelity_packing.json).
+/// Three, not two: the figure campaigns run a shape at one fidelity and the study's variant
+/// (`low` and `star`), which is a comparison of two clumps, not a ladder, and their
+/// `superdem figures` must not overwrite the ladder's chart in the same figures folder. Each point is the mean over the
 /// seeds of one (s, fidelity, mu), with the standard error of that mean (stats.hpp); the rung's
 /// abscissa is its spheres per clump (`spheres / bodies` of the result). The cost of a packing is
 /// the CPU time of its run (`performance/cpu_seconds_last_segment`, summed over ranks; the
@@ -27,6 +30,8 @@
 #include "stats.hpp"
 
 namespace superdem::analysis {
+
+inline constexpr std::size_t minimum_ladder = 3;
 
 struct FidelityPoint {
   double s = 2.0;
@@ -52,7 +57,7 @@ struct FidelityChoice {
   bool usable = true;           ///< false when the reference has one seed (no spread is known)
 };
 
-/// One point per (s, fidelity, mu) of the shapes with two or more fidelities, sorted by s, then
+/// One point per (s, fidelity, mu) of the shapes with minimum_ladder or more fidelities, sorted by s, then
 /// mu, then spheres per body (so that each (s, mu) series is contiguous). Throws (naming the file) when a result lacks bodies, spheres or
 /// its performance block, or when one rung's seeds disagree on the spheres per body.
 std::vector<FidelityPoint> reduce_fidelity(const CampaignResults& results);
@@ -61,7 +66,7 @@ std::vector<FidelityPoint> reduce_fidelity(const CampaignResults& results);
 std::vector<FidelityChoice> fidelity_rule(const std::vector<FidelityPoint>& points);
 
 /// fidelity_packing.csv, fidelity_rule.csv, fidelity_packing.gp into `folder`; gnuplot when
-/// `plot`. Returns false (writing nothing) when no shape has two fidelities.
+/// `plot`. Returns false (writing nothing) when no shape has minimum_ladder fidelities.
 bool write_fidelity(const CampaignResults& results, const std::string& folder, bool plot);
 
 /// The flow's speed/accuracy points: mu~ of one (s, mu, v_upp) at several fidelities (spheres

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
         const bool flow = write_flow_fidelity(flows, out, plot);
         if (!packings && !flow) {
           fmt::print(stderr,
-                     "{}: no data: no shape of {} was packed at two or more fidelities, and no flow was run "
+                     "{}: no data: no shape of {} was packed at three or more fidelities, and no flow was run "
                      "at two fidelities or time steps\n",
                      program, folder);
           return exit_no_data;

@@ -21,8 +21,8 @@ fs = 8
   set key at graph 0.60, graph 0.96 top right samplen 1.5
   set label 1 '(a)' at graph 0.03, graph 0.92
   plot \
-  'fig3_gr.csv' skip 1 using ($1 == 28 ? $6 : 1/0):7 with lines lc rgb '#1b9e77' lw 1.5 title 's = 6, {/Symbol m} = 0', \
-  'fig3_gr.csv' skip 1 using ($1 == 33 ? $6 : 1/0):7 with lines lc rgb '#d95f02' lw 1.5 title 's = 6, {/Symbol m} = 1'
+  'fig3_gr.csv' skip 1 using ($1 == 24 ? $6 : 1/0):7 with lines lc rgb '#1b9e77' lw 1.5 title 's = 6, {/Symbol m} = 0', \
+  'fig3_gr.csv' skip 1 using ($1 == 29 ? $6 : 1/0):7 with lines lc rgb '#d95f02' lw 1.5 title 's = 6, {/Symbol m} = 1'
   small = sprintf(',%g', 0.75 * fs)
   set origin 0.50, 0.655
   set size 0.46, 0.225
@@ -39,9 +39,8 @@ fs = 8
   plot \
   'fig3_face_face.csv' skip 1 using ($1 == 0 ? $6 : 1/0):8:9 with yerrorlines lc rgb '#d95f02' pt 7 ps 0.9 title 's = 2.5', \
   'fig3_face_face.csv' skip 1 using ($1 == 1 ? $6 : 1/0):8:9 with yerrorlines lc rgb '#7570b3' pt 7 ps 0.9 title 's = 3', \
-  'fig3_face_face.csv' skip 1 using ($1 == 2 ? $6 : 1/0):8:9 with yerrorlines lc rgb '#7570b3' pt 7 ps 0.9 title 's = 3*', \
-  'fig3_face_face.csv' skip 1 using ($1 == 3 ? $6 : 1/0):8:9 with yerrorlines lc rgb '#e7298a' pt 7 ps 0.9 title 's = 4.5', \
-  'fig3_face_face.csv' skip 1 using ($1 == 4 ? $6 : 1/0):8:9 with yerrorlines lc rgb '#1b9e77' pt 7 ps 0.9 title 's = 6'
+  'fig3_face_face.csv' skip 1 using ($1 == 2 ? $6 : 1/0):8:9 with yerrorlines lc rgb '#e7298a' pt 7 ps 0.9 title 's = 4.5', \
+  'fig3_face_face.csv' skip 1 using ($1 == 3 ? $6 : 1/0):8:9 with yerrorlines lc rgb '#1b9e77' pt 7 ps 0.9 title 's = 6'
   unset object 9
   unset logscale x
   set xtics auto font ''
@@ -63,14 +62,14 @@ fs = 8
   set label 1 '(b) {/Symbol m} = 0' at graph 0.05, graph 0.08
   plot \
   'fig3_pf.csv' skip 1 using ($1 == 0 && $10 > 0 ? $8 : 1/0):10 with linespoints lc rgb '#000000' pt 6 ps 0.8 title 's = 2', \
-  'fig3_pf.csv' skip 1 using ($1 == 28 && $10 > 0 ? $8 : 1/0):10 with linespoints lc rgb '#1b9e77' pt 7 ps 0.8 title 's = 6'
+  'fig3_pf.csv' skip 1 using ($1 == 24 && $10 > 0 ? $8 : 1/0):10 with linespoints lc rgb '#1b9e77' pt 7 ps 0.8 title 's = 6'
   set origin 0.5, 0
   set size 0.5, 0.5
   set ylabel ' '
   set label 1 '(c) {/Symbol m} = 1' at graph 0.05, graph 0.08
   plot \
   'fig3_pf.csv' skip 1 using ($1 == 5 && $10 > 0 ? $8 : 1/0):10 with linespoints lc rgb '#000000' pt 6 ps 0.8 title 's = 2', \
-  'fig3_pf.csv' skip 1 using ($1 == 33 && $10 > 0 ? $8 : 1/0):10 with linespoints lc rgb '#1b9e77' pt 7 ps 0.8 title 's = 6'
+  'fig3_pf.csv' skip 1 using ($1 == 29 && $10 > 0 ? $8 : 1/0):10 with linespoints lc rgb '#1b9e77' pt 7 ps 0.8 title 's = 6'
   unset multiplot
   unset logscale y
   set format y '% h'

@@ -86,7 +86,8 @@ TEST(AnalysisFidelity, AgreementThatComesAndGoesAlongTheLadderIsNotConvergence) 
 
 TEST(AnalysisFidelity, OneSeedGivesNoSpreadAndNoChoice) {
   CampaignResults r;
-  r.packings = {packing("n9", 9, 0.0, 1, 0.71, 7.0, 10.0), packing("n60", 60, 0.0, 1, 0.71, 7.0, 30.0)};
+  r.packings = {packing("n9", 9, 0.0, 1, 0.71, 7.0, 10.0), packing("n21", 21, 0.0, 1, 0.71, 7.0, 12.0),
+                packing("n60", 60, 0.0, 1, 0.71, 7.0, 30.0)};
   const std::vector<FidelityChoice> rule = fidelity_rule(reduce_fidelity(r));
   EXPECT_FALSE(rule[0].usable);
   EXPECT_TRUE(rule[0].chosen.empty());
@@ -95,7 +96,8 @@ TEST(AnalysisFidelity, OneSeedGivesNoSpreadAndNoChoice) {
 TEST(AnalysisFidelity, ResumedRunsCostInProportionToTheirSteps) {
   CampaignResults r;
   // 10 CPU s for the last 500 of 1000 steps: 20 s for the packing.
-  r.packings = {packing("n9", 9, 0.0, 1, 0.71, 7.0, 10.0, 1000, 500), packing("n60", 60, 0.0, 1, 0.71, 7.0, 30.0)};
+  r.packings = {packing("n9", 9, 0.0, 1, 0.71, 7.0, 10.0, 1000, 500), packing("n21", 21, 0.0, 1, 0.71, 7.0, 12.0),
+                packing("n60", 60, 0.0, 1, 0.71, 7.0, 30.0)};
   EXPECT_NEAR(reduce_fidelity(r)[0].cost_seconds.mean, 20.0, 1e-12);
 }
 
@@ -115,6 +117,14 @@ TEST(AnalysisFidelity, AResultWithoutItsSphereCountOrPerformanceIsNamed) {
   r = ladder(0.74, 0.715);
   r.packings[3].spheres = 100 * 10;
   EXPECT_THROW(reduce_fidelity(r), superdem::Error);
+}
+
+TEST(AnalysisFidelity, TwoFidelitiesOfAShapeAreAComparisonNotALadder) {
+  // A figure campaign's `low` and `star` of one shape: no chart (it would overwrite the ladder's).
+  CampaignResults r;
+  r.packings = {packing("low", 1, 0.0, 1, 0.63, 6.0, 1.0), packing("star", 73, 0.0, 1, 0.64, 6.1, 9.0)};
+  EXPECT_TRUE(reduce_fidelity(r).empty());
+  EXPECT_FALSE(write_fidelity(r, fresh_folder("fidelity_two"), false));
 }
 
 TEST(AnalysisFidelity, BinaryExitsNoDataOnACampaignOfOneFidelityPerShape) {
