@@ -273,7 +273,9 @@ void write_fig3(const CampaignResults& results, const std::string& folder, bool 
       "  set label 1 '(a)' at graph 0.03, graph 0.92\n"
       "  plot \\\n{}"
       "{}"
-      "  set key default\n  set key top right samplen 1.5\n  set xtics 1\n"
+      "  set key default\n  set key top right samplen 1.5\n"
+      // One tick per <f> unless a tail reaches past 10 <f> (then every 4: the labels would touch).
+      "  stats 'fig3_pf.csv' skip 1 using 7 nooutput\n  if (STATS_max > 10) {{ set xtics 4 }} else {{ set xtics 1 }}\n"
       "  set logscale y\n  set format y '10^{{%L}}'\n  set xrange [0:*]\n"
       "  set xlabel 'f / <f>'\n  set ylabel 'P(f)'\n"
       "  set origin 0, 0\n  set size 0.5, 0.5\n"

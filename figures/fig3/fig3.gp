@@ -51,7 +51,8 @@ fs = 8
   set ylabel offset 0,0 font ''
   set key default
   set key top right samplen 1.5
-  set xtics 1
+  stats 'fig3_pf.csv' skip 1 using 7 nooutput
+  if (STATS_max > 10) { set xtics 4 } else { set xtics 1 }
   set logscale y
   set format y '10^{%L}'
   set xrange [0:*]
