@@ -38,6 +38,15 @@ const Quantity compared[] = {
     {"face-face", [](const FidelityPoint& p) { return p.face_face ? &*p.face_face : nullptr; }},
 };
 
+/// The first of `agrees.size()` rungs, ordered from the cheapest to the reference (the last),
+/// from which every richer rung agrees with the reference; the reference itself when the rung
+/// just below it does not.
+std::size_t first_converged(const std::vector<bool>& agrees) {
+  std::size_t first = agrees.size() - 1;
+  while (first > 0 && agrees[first - 1]) --first;
+  return first;
+}
+
 std::string optional_number(const std::optional<SeedMean>& m, double SeedMean::*field) {
   return m ? fmt::format("{:.5f}", (*m).*field) : std::string();
 }
@@ -161,10 +170,9 @@ std::vector<FidelityChoice> fidelity_rule(const std::vector<FidelityPoint>& poin
       agrees[k] = ok && choice.usable;
       choice.verdicts.push_back(verdict);
     }
-    // The fewest spheres from which every richer rung agrees.
-    std::size_t first = rungs.size() - 1;
-    while (first > 0 && agrees[first - 1]) --first;
-    if (first + 1 < rungs.size() || rungs.size() == 1) {
+    // The fewest spheres from which every richer rung agrees (a shape has minimum_ladder rungs).
+    const std::size_t first = first_converged(agrees);
+    if (first + 1 < rungs.size()) {
       choice.chosen = rungs[first].first;
       choice.chosen_spheres = rungs[first].second;
       const double chosen_cost = cost(choice.chosen);
@@ -186,25 +194,22 @@ bool write_fidelity(const CampaignResults& results, const std::string& folder, b
       "face_face_mean,face_face_sem,face_face_sd,cost_seconds_mean,cost_seconds_sem,steps_mean,"
       "cost_kind,cases\n";
   for (const FidelityPoint& p : points) {
-    std::string ids;
-    for (const std::string& id : p.cases) ids += (ids.empty() ? "" : " ") + id;
     csv += fmt::format("{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.5f},{:.5f},{:.5f},{},{},{},{:.4g},{:.4g},{:.6g},{},{}\n",
                        format_number(p.s), p.fidelity, format_number(p.spheres_per_body),
                        format_number(p.mu), p.phi.n, p.phi.mean, p.phi.sem, p.phi.sd, p.z.mean,
                        p.z.sem, p.z.sd, optional_number(p.face_face, &SeedMean::mean),
                        optional_number(p.face_face, &SeedMean::sem),
                        optional_number(p.face_face, &SeedMean::sd), p.cost_seconds.mean,
-                       p.cost_seconds.sem, p.steps.mean, p.cost_is_cpu ? "cpu" : "wall", ids);
+                       p.cost_seconds.sem, p.steps.mean, p.cost_is_cpu ? "cpu" : "wall", joined(p.cases, " "));
   }
   write_text(folder, "fidelity_packing.csv", csv);
 
   std::string rule_csv = "s,reference,reference_spheres,chosen,chosen_spheres,cost_ratio,usable,verdicts\n";
   for (const FidelityChoice& c : rule) {
-    std::string verdicts;
-    for (const std::string& v : c.verdicts) verdicts += (verdicts.empty() ? "" : " | ") + v;
     rule_csv += fmt::format("{},{},{},{},{},{:.3g},{},\"{}\"\n", format_number(c.s), c.reference,
                             format_number(c.reference_spheres), c.chosen,
-                            format_number(c.chosen_spheres), c.cost_ratio, c.usable ? 1 : 0, verdicts);
+                            format_number(c.chosen_spheres), c.cost_ratio, c.usable ? 1 : 0,
+                            joined(c.verdicts, " | "));
   }
   write_text(folder, "fidelity_rule.csv", rule_csv);
 
@@ -369,8 +374,7 @@ std::vector<FlowChoice> flow_fidelity_rule(const std::vector<FlowFidelityPoint>&
         c.verdicts.push_back(fmt::format("{} {}: mu~ off by {:+.4f} (spread {:.4f}){}", c.over, format_number(x(line[k])),
                                          off, ref->mu_tilde.sd, agrees[k] ? ", within" : ""));
       }
-      std::size_t first = line.size() - 1;
-      while (first > 0 && agrees[first - 1]) --first;
+      const std::size_t first = first_converged(agrees);
       if (first + 1 < line.size()) {
         c.chosen = x(line[first]);
         c.cost_ratio = ref->cost_seconds.mean / line[first]->cost_seconds.mean;
@@ -390,22 +394,18 @@ bool write_flow_fidelity(const ShearResults& results, const std::string& folder,
       "s,mu,v_upp,dt_over_contact_time,spheres_per_body,seeds,mu_tilde_mean,mu_tilde_sem,mu_tilde_sd,"
       "inertial_number_mean,inertial_number_sem,cost_seconds_mean,cost_seconds_sem,cases\n";
   for (const FlowFidelityPoint& p : points) {
-    std::string ids;
-    for (const std::string& id : p.cases) ids += (ids.empty() ? "" : " ") + id;
     csv += fmt::format("{},{},{},{},{},{},{:.5f},{:.5f},{:.5f},{:.5g},{:.3g},{:.4g},{:.4g},{}\n", format_number(p.s),
                        format_number(p.mu), format_number(p.v_upp), format_number(p.dt_over_contact_time),
                        format_number(p.spheres_per_body), p.mu_tilde.n, p.mu_tilde.mean, p.mu_tilde.sem,
                        p.mu_tilde.sd, p.inertial_number.mean, p.inertial_number.sem, p.cost_seconds.mean,
-                       p.cost_seconds.sem, ids);
+                       p.cost_seconds.sem, joined(p.cases, " "));
   }
   write_text(folder, "fidelity_flow.csv", csv);
   std::string rule_csv = "s,mu,v_upp,over,reference,chosen,cost_ratio,usable,verdicts\n";
   for (const FlowChoice& c : rule) {
-    std::string verdicts;
-    for (const std::string& v : c.verdicts) verdicts += (verdicts.empty() ? "" : " | ") + v;
     rule_csv += fmt::format("{},{},{},{},{},{},{:.3g},{},\"{}\"\n", format_number(c.s), format_number(c.mu),
                             format_number(c.v_upp), c.over, format_number(c.reference), format_number(c.chosen),
-                            c.cost_ratio, c.usable ? 1 : 0, verdicts);
+                            c.cost_ratio, c.usable ? 1 : 0, joined(c.verdicts, " | "));
   }
   write_text(folder, "fidelity_flow_rule.csv", rule_csv);
 

@@ -96,13 +96,11 @@ std::string fig2_csv(const std::vector<Fig2Point>& points) {
       "series,label,s,fidelity,mu,mu_plot,seeds,phi_mean,phi_sem,z_mean,z_sem,z_all_mean,"
       "z_all_sem,rattler_fraction_mean,rattler_fraction_sem,cases\n";
   for (const Fig2Point& p : points) {
-    std::string ids;
-    for (const std::string& id : p.cases) ids += (ids.empty() ? "" : " ") + id;
     csv += fmt::format("{},{},{},{},{},{},{},{:.6f},{:.6f},{:.5f},{:.5f},{:.5f},{:.5f},{:.5f},{:.5f},{}\n",
                        p.series, p.label, format_number(p.s), p.fidelity, format_number(p.mu),
                        format_number(p.mu > 0.0 ? p.mu : mu_zero_plotted_at), p.phi.n, p.phi.mean,
                        p.phi.sem, p.z_no_rattlers.mean, p.z_no_rattlers.sem, p.z_all.mean,
-                       p.z_all.sem, p.rattler_fraction.mean, p.rattler_fraction.sem, ids);
+                       p.z_all.sem, p.rattler_fraction.mean, p.rattler_fraction.sem, joined(p.cases, " "));
   }
   return csv;
 }

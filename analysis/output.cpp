@@ -16,6 +16,12 @@ namespace superdem::analysis {
 
 namespace fs = std::filesystem;
 
+std::string joined(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
 void make_folder(const std::string& folder) {
   std::error_code ec;
   fs::create_directories(folder, ec);

@@ -6,8 +6,12 @@
 /// figure's folder, so the script names its data and outputs relative to itself and can be
 /// rerun by hand there (`gnuplot fig2.gp`); a failing gnuplot is an Error naming the script.
 #include <string>
+#include <vector>
 
 namespace superdem::analysis {
+
+/// `items` joined by `separator` ("a b c" for a CSV's list of case ids).
+std::string joined(const std::vector<std::string>& items, const std::string& separator);
 
 /// Creates `folder` (and its parents) if needed.
 void make_folder(const std::string& folder);

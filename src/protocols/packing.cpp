@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
@@ -78,6 +79,7 @@ double stress_isotropy(const Mat3& virial) {
 void PackingProtocol::probe(const Engine& sim) {
   // The packing is at rest (or as near as relax_time allows): P_c decides the next box.
   ++probes_;
+  const bool column = std::exchange(column_, false);  // judge's verdict holds for this probe only
   const double here = log_length(sim);
   const double target = settings_.target_pressure;
   if (pressure_ <= 1e-3 * target) {
@@ -86,11 +88,10 @@ void PackingProtocol::probe(const Engine& sim) {
     return;
   }
   jammed_ = true;
-  if (column_) {
+  if (column) {
     // The hold found the target pressure carried by a few chains, most bodies rattling (judge):
     // a column along one axis. Open the box by one stage, so that it comes apart, and search
     // again.
-    column_ = false;
     previous_.reset();
     under_target_ = 0;
     target_log_length_ = here + settings_.stage_strain;

@@ -83,7 +83,6 @@ enum class PackingPhase { compress, relax, hold, done };
 /// 0 for stress along one axis only; 0 when the mean is not positive.
 double stress_isotropy(const Mat3& virial);
 
-
 class PackingProtocol {
  public:
   explicit PackingProtocol(PackingSettings settings) : settings_(settings) {}
