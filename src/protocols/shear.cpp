@@ -76,11 +76,12 @@ double ShearProtocol::progress() const {
   return 0.0;
 }
 
-double ShearProtocol::servo_gamma(const Engine& sim, double gamma_factor) {
+double ShearProtocol::servo_gamma(const Engine& sim, double gamma_factor, double gamma_area) {
   double m = INFINITY;
   for (const Shape& s : sim.shapes()) m = std::min(m, s.mass());
   const double tau = std::sqrt(m / sim.settings().contact.kn);
-  return gamma_factor * m / tau;
+  const double area = sim.box().length.y() * sim.box().length.z();
+  return gamma_factor * m / tau * (gamma_area > 0.0 ? area / gamma_area : 1.0);
 }
 
 double ShearProtocol::gap(const Engine& sim) const {
@@ -117,6 +118,19 @@ void ShearProtocol::map_slots(const Engine& sim) {
   slots_built_at_ = sim.list_builds();
 }
 
+/// The share of the wall's area that the frozen bodies `ids` cover, each counted as the disc of
+/// its equal-volume sphere (density 1: volume = mass). A measure of how rough a frozen layer is,
+/// not an exact projected area: a dense layer of spheres covers about 0.6 by it.
+static double layer_coverage(const SystemState& s, const std::vector<std::int64_t>& ids) {
+  double covered = 0.0;
+  for (std::size_t k = 0; k < s.bodies.size(); ++k)
+    if (std::binary_search(ids.begin(), ids.end(), s.bodies.id[k])) {
+      const double r = std::cbrt(3.0 * s.shapes[s.bodies.shape[k]].mass() / (4.0 * M_PI));
+      covered += M_PI * r * r;
+    }
+  return covered / (s.box.length.y() * s.box.length.z());
+}
+
 void ShearProtocol::freeze(Engine& sim) {
   const SystemState s = sim.snapshot();  // global, bodies in id order: the same choice on every rank
   frozen_lower_.clear();
@@ -131,6 +145,19 @@ void ShearProtocol::freeze(Engine& sim) {
                                                     settings_.wall_layer));
   if (frozen_lower_.size() + frozen_upper_.size() >= s.bodies.size())
     throw Error("/protocol/wall_layer", "every body would be frozen to a wall: the cell is too thin for wall_layer");
+  coverage_lower_ = layer_coverage(s, frozen_lower_);
+  coverage_upper_ = layer_coverage(s, frozen_upper_);
+  for (const auto& [which, coverage, count] : {std::tuple{"lower", coverage_lower_, frozen_lower_.size()},
+                                               std::tuple{"upper", coverage_upper_, frozen_upper_.size()}})
+    if (coverage < settings_.min_wall_coverage)
+      throw Error("/protocol/wall_layer",
+                  fmt::format("the {} rough wall would be {} frozen bodies covering {:.2f} of the wall (equal-volume "
+                              "discs over its area), under min_wall_coverage = {}: a layer that sparse is a smooth wall "
+                              "with a few posts, which a sliding plug of grains jams against. The layer takes the bodies "
+                              "whose centre is within wall_layer = {} a of the flat wall at the end of the fill; a cube "
+                              "touching it with an edge or a corner has its centre sqrt(2) or sqrt(3) half-widths away: "
+                              "raise wall_layer to take every body that touches the wall",
+                              which, count, coverage, settings_.min_wall_coverage, settings_.wall_layer));
   slots_built_at_ = -1;
   map_slots(sim);
   // The layers start at rest with their walls.
@@ -144,7 +171,10 @@ void ShearProtocol::step_once(Engine& sim) {
   const double area = sim.box().length.y() * sim.box().length.z();
   const double target = settings_.pressure * sim.settings().contact.kn;
   const bool shearing = phase_ == ShearPhase::shear || phase_ == ShearPhase::average;
-  const Vec3 v_wall((pressure_now_ - target) * area / (shearing ? gamma_ : fill_gamma_), shearing ? settings_.v_upp : 0.0, 0.0);
+  // The wall's speed in y rises linearly from 0 to v_upp over ramp_time after the fill.
+  const double ramp = settings_.ramp_time > 0.0 ? std::min(1.0, (sim.time() - shear_started_time_) / settings_.ramp_time) : 1.0;
+  const double v_y = shearing ? settings_.v_upp * ramp : 0.0;
+  const Vec3 v_wall((pressure_now_ - target) * area / (shearing ? gamma_ : fill_gamma_), v_y, 0.0);
   std::vector<Wall>& walls = sim.mutable_walls();
   walls[1].velocity = v_wall;
   walls[1].point += v_wall * dt;  // the wall's drift of this step, before the force evaluation
@@ -182,7 +212,7 @@ void ShearProtocol::step_once(Engine& sim) {
   sum_p_lo_ += -f_lo.x() / area;
   sum_t_lo_ += -f_lo.y() / area;
   ++interval_steps_;
-  if (shearing) strain_ += settings_.v_upp * dt / gap(sim);
+  if (shearing) strain_ += v_y * dt / gap(sim);
 }
 
 void ShearProtocol::sample_profile(const Engine& sim) {
@@ -265,8 +295,8 @@ bool ShearProtocol::advance(Engine& sim) {
   if (phase_ == ShearPhase::done) return true;
   if (!checked_) {
     check(sim);
-    gamma_ = servo_gamma(sim, settings_.gamma_factor);
-    fill_gamma_ = settings_.fill_gamma_factor > 0.0 ? servo_gamma(sim, settings_.fill_gamma_factor) : gamma_;
+    gamma_ = servo_gamma(sim, settings_.gamma_factor, settings_.gamma_area);
+    fill_gamma_ = settings_.fill_gamma_factor > 0.0 ? servo_gamma(sim, settings_.fill_gamma_factor, 0.0) : gamma_;
     checked_ = true;
   }
   if (phase_ != ShearPhase::fill) map_slots(sim);
@@ -306,7 +336,8 @@ bool ShearProtocol::advance(Engine& sim) {
       s_t_lo_.push_back(t_lo);
       if (phase_ == ShearPhase::shear) {
         const bool is_steady = steady();
-        if (is_steady || strain_ >= settings_.max_transient_strain) {
+        const bool ramped = time - shear_started_time_ >= settings_.ramp_time;
+        if (ramped && (is_steady || strain_ >= settings_.max_transient_strain)) {
           steady_detected_ = is_steady;
           phase_ = ShearPhase::average;
           average_started_strain_ = strain_;
@@ -339,9 +370,13 @@ nlohmann::json ShearProtocol::result(const Engine& sim) const {
   j["settings"] = shear_settings_json(settings_);
   j["servo"] = {{"gamma", gamma_},
                 {"fill_gamma", fill_gamma_},
-                {"rule", "dx/dt = (P - Pxx) A / Gamma, Gamma = gamma_factor m / sqrt(m / kn), m the lightest shape's mass"}};
+                {"rule", "dx/dt = (P - Pxx) A / Gamma, Gamma = gamma_factor m / sqrt(m / kn) A / gamma_area (gamma_area "
+                         "0: no A / gamma_area), m the lightest shape's mass"}};
   j["rough_walls"] = {{"frozen_lower", frozen_lower_.size()},
                       {"frozen_upper", frozen_upper_.size()},
+                      {"coverage_lower", coverage_lower_},
+                      {"coverage_upper", coverage_upper_},
+                      {"coverage_rule", "the frozen bodies' equal-volume discs over the wall area"},
                       {"rule", "bodies whose centre lies within wall_layer of a flat wall at the end of the fill, moved "
                                "rigidly with it"}};
   j["steady_state"] = {{"detected", steady_detected_},
@@ -515,6 +550,7 @@ nlohmann::json ShearProtocol::state_json() const {
                       {"average_started_time", average_started_time_},
                       {"frozen_lower", frozen_lower_},
                       {"frozen_upper", frozen_upper_},
+                      {"coverage", {coverage_lower_, coverage_upper_}},
                       {"sums", {sum_p_up_, sum_t_up_, sum_p_lo_, sum_t_lo_}},
                       {"interval_steps", interval_steps_},
                       {"s_strain", s_strain_},
@@ -549,6 +585,9 @@ void ShearProtocol::restore(const nlohmann::json& state) {
     average_started_time_ = state.at("average_started_time").get<double>();
     frozen_lower_ = state.at("frozen_lower").get<std::vector<std::int64_t>>();
     frozen_upper_ = state.at("frozen_upper").get<std::vector<std::int64_t>>();
+    const std::vector<double> coverage = state.at("coverage").get<std::vector<double>>();
+    if (coverage.size() != 2) throw Error("protocol", "the checkpoint's shear state has no pair of wall coverages");
+    coverage_lower_ = coverage[0], coverage_upper_ = coverage[1];
     const auto sums = state.at("sums").get<std::vector<double>>();
     if (sums.size() != 4) throw Error("protocol", "the checkpoint's shear sums are damaged");
     sum_p_up_ = sums[0], sum_t_up_ = sums[1], sum_p_lo_ = sums[2], sum_t_lo_ = sums[3];
@@ -586,9 +625,12 @@ ShearSettings read_shear_settings(const nlohmann::json& object, const std::strin
   r.choice_or("type", "shear", {"shear"});
   s.pressure = r.number_or("pressure", s.pressure, 1e-12, 1.0);
   s.v_upp = r.number_or("v_upp", s.v_upp, 1e-12, 1e6);
+  s.ramp_time = r.number_or("ramp_time", s.ramp_time, 0.0, 1e9);
   s.wall_layer = r.number_or("wall_layer", s.wall_layer, 1e-6, 1e6);
   s.gamma_factor = r.number_or("gamma_factor", s.gamma_factor, 1e-9, 1e9);
+  s.gamma_area = r.number_or("gamma_area", s.gamma_area, 0.0, 1e12);
   s.fill_gamma_factor = r.number_or("fill_gamma_factor", s.fill_gamma_factor, 0.0, 1e9);
+  s.min_wall_coverage = r.number_or("min_wall_coverage", s.min_wall_coverage, 0.0, 10.0);
   s.fill_tolerance = r.number_or("fill_tolerance", s.fill_tolerance, 1e-6, 1.0);
   s.fill_hold_time = r.number_or("fill_hold_time", s.fill_hold_time, 0.0, 1e9);
   s.window_strain = r.number_or("window_strain", s.window_strain, 1e-6, 1e6);
@@ -611,9 +653,12 @@ nlohmann::json shear_settings_json(const ShearSettings& s) {
   return {{"type", "shear"},
           {"pressure", s.pressure},
           {"v_upp", s.v_upp},
+          {"ramp_time", s.ramp_time},
           {"wall_layer", s.wall_layer},
           {"gamma_factor", s.gamma_factor},
+          {"gamma_area", s.gamma_area},
           {"fill_gamma_factor", s.fill_gamma_factor},
+          {"min_wall_coverage", s.min_wall_coverage},
           {"fill_tolerance", s.fill_tolerance},
           {"fill_hold_time", s.fill_hold_time},
           {"window_strain", s.window_strain},

@@ -19,11 +19,23 @@
 ///    (their `bodies.force` after the step) plus the flat wall's force (last_totals().wall_force).
 ///    Contacts of a frozen body with its own flat wall or with another body of its own layer are
 ///    internal to the wall and cancel in that sum (Newton's third law).
-///  - The upper wall follows dx/dt = (P(t) - Pxx) A / Gamma with Gamma = gamma_factor m / tau,
-///    m the mass of the lightest shape (the small body), tau = sqrt(m / kn); gamma_factor = 44
-///    as in the study. P(t) is the force of the previous step (the servo is explicit in time).
+///  - The upper wall follows dx/dt = (P(t) - Pxx) A / Gamma with
+///    Gamma = gamma_factor (m / tau) (A / gamma_area), m the mass of the lightest shape (the small
+///    body), tau = sqrt(m / kn); gamma_factor = 44 as in the study, gamma_area = 700 a^2 the
+///    study's wall (Ly Lz = 70 a x 10 a). Gamma scales with the wall's area so that the wall
+///    answers a stress excess at the study's speed (dx/dt = (P - Pxx) gamma_area / (gamma_factor
+///    m / tau)) whatever the cross-section: the servo's relaxation time Gamma / K, with the
+///    packing's stiffness K proportional to A / gap, is then the study's at the study's gap. With
+///    the study's Gamma unscaled, a cell of 1/6 of its area answers a dilation demand six times
+///    more slowly, and a grain lock that spans a thin periodic cell (which cannot buckle
+///    sideways) has to push the wall away at v_upp times its dilation angle with a force of
+///    Gamma times that speed: about 5e4 kn a for s = 6 at v_upp = 2 in a 12 x 9 a cell, sphere
+///    overlaps of a quarter of their radius (measured, 2026-12-19, docs in campaigns/README.md).
+///    gamma_area = 0 turns the scaling off. P(t) is the force of the previous step (the servo is
+///    explicit in time).
 ///    The same servo fills the cell: it starts from a dilute random placement and the upper wall
 ///    moves in at Pxx A / Gamma until the grains push back.
+///  - The shear starts gently: v_y rises linearly from 0 to v_upp over ramp_time (ShearSettings).
 ///  - The fill ends when the mean P of every measurement interval has stayed within
 ///    `fill_tolerance` of Pxx for `fill_hold_time`.
 ///  - Steady state: the shear samples are cut into windows of `window_strain`; the flow is steady
@@ -73,11 +85,22 @@ class RunDriver;
 struct ShearSettings {
   double pressure = 1e-3;          ///< Pxx a / kn
   double v_upp = 0.5;              ///< upper wall speed in y, a / tau_clock
+  /// The wall's speed in y rises linearly from 0 to v_upp over this time after the fill (0: at
+  /// once), and averaging never starts before it has: a wall set moving at v_upp in one step
+  /// strikes the grains next to it at v_upp and sends a shear front through a packing held at
+  /// only Pxx (near-cubes at v_upp = 2 reached sphere overlaps of 0.1 of their radius within a
+  /// time of 2.5 after the start). 2 is many shear-wave crossings of these cells (about 0.1).
+  double ramp_time = 2.0;
   double wall_layer = 1.5;         ///< frozen layer thickness (centre within this of a flat wall), a
-  double gamma_factor = 44.0;      ///< Gamma = gamma_factor m / tau
-  /// Gamma of the fill only (0: gamma_factor). The fill is preparation: a lighter servo closes a
-  /// dilute gap faster (it moves in at Pxx A / Gamma); the shear always uses gamma_factor.
+  double gamma_factor = 44.0;      ///< Gamma = gamma_factor (m / tau) (A / gamma_area)
+  double gamma_area = 700.0;       ///< a^2, the wall area at which Gamma = gamma_factor m / tau (0: no scaling)
+  /// Gamma of the fill only, fill_gamma_factor m / tau, not scaled with the area (0: the shear's
+  /// Gamma). The fill is preparation: a lighter servo closes a dilute gap faster (it moves in at
+  /// Pxx A / Gamma); the shear always uses gamma_factor and gamma_area.
   double fill_gamma_factor = 0.0;
+  /// Each frozen layer must cover at least this share of its wall (equal-volume discs over the
+  /// area; a dense layer of spheres covers about 0.6), or the run stops when the fill ends.
+  double min_wall_coverage = 0.4;
   double fill_tolerance = 0.05;    ///< relative, on the mean P of a measurement interval
   double fill_hold_time = 2.0;     ///< P stays within the tolerance this long to end the fill
   double window_strain = 1.0;      ///< steady-state test window
@@ -112,8 +135,8 @@ class ShearProtocol {
   /// Every measurement of the averaging window (see the header comment for the rules).
   nlohmann::json result(const Engine& sim) const;
 
-  /// Gamma of the servo for this simulation (mass / time).
-  static double servo_gamma(const Engine& sim, double gamma_factor);
+  /// Gamma of the servo for this simulation (mass / time): gamma_factor (m / tau) (A / gamma_area).
+  static double servo_gamma(const Engine& sim, double gamma_factor, double gamma_area);
 
  private:
   struct Accumulators;
@@ -137,6 +160,7 @@ class ShearProtocol {
   double shear_started_time_ = 0.0;
   double average_started_time_ = 0.0;
   std::vector<std::int64_t> frozen_lower_, frozen_upper_;  ///< body ids (global, sorted)
+  double coverage_lower_ = 0.0, coverage_upper_ = 0.0;     ///< the layers' layer_coverage()
   std::vector<int> slots_lower_, slots_upper_;             ///< the owned ones' local slots (derived)
   std::int64_t slots_built_at_ = -1;                       ///< the engine's list_builds() when mapped
   // Interval sums over the steps since the last sample.

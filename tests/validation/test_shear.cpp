@@ -15,6 +15,7 @@
 
 #include "dynamics/simulation.hpp"
 #include "io/case_config.hpp"
+#include "io/error.hpp"
 #include "protocols/shear.hpp"
 
 using namespace superdem;
@@ -143,4 +144,78 @@ TEST(Shear, ProtocolStateRoundTripsBitForBit) {
   }
   EXPECT_EQ(sim.state().walls[1].point, copy.state().walls[1].point);
   EXPECT_EQ(protocol.state_json().dump(), restored.state_json().dump());
+}
+
+TEST(Shear, TheServoAnswersAStressExcessAtTheStudysRateInAnyCrossSection) {
+  // dx/dt = (P - Pxx) A / Gamma with Gamma = 44 (m / tau) (A / 700 a^2): the same stress excess
+  // moves the wall at the same speed in a 12 x 7 a cell and in one of four times its area, the
+  // speed the study's Gamma = 44 m / tau gives its 70 x 10 a wall. gamma_area = 0 keeps Gamma
+  // at 44 m / tau, and the small cell's wall then answers 700 / 84 times more slowly.
+  const double m = 4.0 * M_PI / 3.0, tau = std::sqrt(m / 2e5);  // the small sphere, kn = 2e5
+  const double excess = 0.5e-3 * 2e5;                            // P - Pxx in force / area
+  const double study_speed = excess * 700.0 / (44.0 * m / tau);
+  for (const double scale : {1.0, 2.0}) {
+    nlohmann::json j = shear_case(0.0, 1.0);
+    j["box"]["size"] = {60.0, 12.0 * scale, 7.0 * scale};
+    j["bodies"] = {{{"shape", "small"}, {"count", 10}}, {{"shape", "large"}, {"count", 4}}};
+    const CaseConfig c = read_case(j, ".");
+    const Simulation sim(initial_state(c), c.settings);
+    const double area = 84.0 * scale * scale;
+    EXPECT_NEAR(excess * area / ShearProtocol::servo_gamma(sim, 44.0, 700.0), study_speed, 1e-12 * study_speed) << scale;
+    EXPECT_NEAR(excess * area / ShearProtocol::servo_gamma(sim, 44.0, 0.0), study_speed * area / 700.0,
+                1e-12 * study_speed)
+        << scale;
+  }
+}
+
+TEST(Shear, ARoughWallTooSparseIsRefusedWhenTheFillEnds) {
+  // The frictionless run's layers cover about 0.6 of each wall (equal-volume discs); asking for
+  // more than a layer can cover stops the run at the end of the fill with the key to change.
+  const nlohmann::json& walls = frictionless().result["rough_walls"];
+  for (const char* key : {"coverage_lower", "coverage_upper"}) {
+    EXPECT_GT(walls[key].get<double>(), 0.4) << walls.dump();
+    EXPECT_LT(walls[key].get<double>(), 0.9) << walls.dump();
+  }
+  const CaseConfig c = read_case(shear_case(0.0, 1.0), ".");
+  Simulation sim(initial_state(c), c.settings);
+  ShearSettings settings = read_shear_settings(c.protocol, "/protocol");
+  settings.fill_hold_time = 0.1;
+  settings.fill_tolerance = 0.5;
+  settings.min_wall_coverage = 0.95;
+  ShearProtocol protocol(settings);
+  try {
+    for (int k = 0; k < 100000 && protocol.phase() == ShearPhase::fill; ++k) protocol.advance(sim);
+    FAIL() << "the fill ended with a layer under min_wall_coverage and the run went on";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "/protocol/wall_layer");
+    EXPECT_NE(std::string(e.what()).find("rough wall would be"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("min_wall_coverage = 0.95"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(protocol.phase(), ShearPhase::fill);
+}
+
+TEST(Shear, TheUpperWallSpeedsUpLinearlyOverRampTime) {
+  // v_y = v_upp (t - t0) / ramp_time for the step that starts at t, t0 the end of the fill; then
+  // v_upp. The averaging cannot start before the ramp is over.
+  const CaseConfig c = read_case(shear_case(0.5, 1.0), ".");
+  Simulation sim(initial_state(c), c.settings);
+  ShearSettings settings = read_shear_settings(c.protocol, "/protocol");
+  settings.fill_hold_time = 0.1;
+  settings.fill_tolerance = 0.5;
+  settings.ramp_time = 1.0;
+  ShearProtocol protocol(settings);
+  for (int k = 0; k < 100000 && protocol.phase() == ShearPhase::fill; ++k) protocol.advance(sim);
+  ASSERT_EQ(protocol.phase(), ShearPhase::shear);
+  const double t0 = protocol.state_json().at("shear_started_time").get<double>();
+  const double dt = sim.settings().dt;
+  for (int k = 0; k < 3; ++k) {
+    protocol.advance(sim);
+    const double expected = settings.v_upp * (sim.time() - dt - t0) / settings.ramp_time;
+    EXPECT_NEAR(sim.walls()[1].velocity.y(), expected, 1e-9) << k;
+    EXPECT_GT(expected, 0.0);
+    EXPECT_LT(expected, 0.5 * settings.v_upp);
+  }
+  while (sim.time() - dt - t0 < settings.ramp_time) protocol.advance(sim);
+  protocol.advance(sim);
+  EXPECT_EQ(sim.walls()[1].velocity.y(), settings.v_upp);
 }
