@@ -1,9 +1,13 @@
 // superdem-fig1: Fig. 1 of the study (the shapes; the s = 6 packings at mu = 0 and 1), rendered
 // by superdem-render from a campaign's results (analysis/fig1.hpp). Panel a needs no results and
-// is always made; exit 0 whenever it is (panels b, c without their cases are reported, skipped).
+// is always made; exit 0 whenever it is (panels b, c without their cases are reported, skipped),
+// except from a campaign without packings into a folder that holds panels b, c (exit 5, untouched).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "fig1.hpp"
 #include "figure_main.hpp"
@@ -30,6 +34,19 @@ int main(int argc, char** argv) {
       [&](const std::string& program, const std::string& results_folder, const std::string& out,
           bool plot) {
         const CampaignResults results = read_campaign_results(results_folder);
+        // A campaign without packings (a shear campaign) would remake panel a alone and drop the
+        // rows of panels b, c that another campaign drew into this folder: leave those as they are.
+        if (results.packings.empty()) {
+          std::ifstream manifest(out + "/fig1.csv");
+          const std::string text((std::istreambuf_iterator<char>(manifest)), std::istreambuf_iterator<char>());
+          if (text.find("\nb,") != std::string::npos || text.find("\nc,") != std::string::npos) {
+            fmt::print(stderr,
+                       "{}: no data: no packing in {}; {}/ holds panels b, c of another campaign and is left as it "
+                       "is\n",
+                       program, results_folder, out);
+            return exit_no_data;
+          }
+        }
         for (const SkippedCase& s : results.skipped)
           fmt::print("{}: skipped case {}: {}\n", program, s.id, s.reason);
         const int panels = write_fig1(results, out, plot, options, program);

@@ -328,6 +328,31 @@ TEST(Fig1, WithoutS6PackingsOnlyPanelAIsMade) {
   fs::remove_all(dir);
 }
 
+TEST(Fig1, ACampaignWithoutPackingsLeavesAnotherCampaignsPanelsBAndCAlone) {
+  // `superdem figures SHEAR_RESULTS -o figures` runs fig1 too: it must not drop the packing
+  // campaign's panels b, c from figures/fig1 by remaking panel a alone.
+  const fs::path dir = scratch("keep_bc");
+  const Fixture f = make_campaign(dir, true);
+  const fs::path out = dir / "fig1";
+  const fs::path log = dir / "log.txt";
+  std::vector<std::string> args = {SUPERDEM_FIG1_BINARY, f.results.string(), "-o", out.string(),
+                                   "--renderer", SUPERDEM_RENDER_BINARY};
+  args.insert(args.end(), small_images.begin(), small_images.end());
+  ASSERT_EQ(run(args, log), 0) << slurp(log);
+  const std::string manifest = slurp(out / "fig1.csv");
+  ASSERT_NE(manifest.find("\nb,"), std::string::npos) << manifest;
+
+  const fs::path shear = dir / "shear_results";
+  fs::create_directories(shear);
+  write_json(shear / "campaign.json",
+             {{"format", "superdem-campaign-index"}, {"campaign", "shear_only"}, {"cases", json::array()}});
+  args[1] = shear.string();
+  EXPECT_EQ(run(args, log), 5) << slurp(log);
+  EXPECT_NE(slurp(log).find("holds panels b, c of another campaign"), std::string::npos) << slurp(log);
+  EXPECT_EQ(slurp(out / "fig1.csv"), manifest);
+  fs::remove_all(dir);
+}
+
 TEST(Fig1, ADamagedFinalStateIsRefusedBeforeAnythingIsDrawn) {
   const fs::path dir = scratch("damaged");
   const Fixture f = make_campaign(dir, true);
