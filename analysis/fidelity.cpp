@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <set>
@@ -410,8 +411,11 @@ bool write_flow_fidelity(const ShearResults& results, const std::string& folder,
   write_text(folder, "fidelity_flow_rule.csv", rule_csv);
 
   // Two panels: mu~ against spheres per clump at the fidelity line's dt, and against dt / t_c
-  // at the dt line's fidelity; the cost of a run on the right-hand axis of each.
-  std::string panels;
+  // at the dt line's fidelity; the cost of a run on the right-hand axis of each. The CSV holds
+  // both lines' rows (the reference run is on both), so each panel's points go into the script
+  // as a datablock of their own, sorted by x: a line drawn from the CSV with the other rows
+  // filtered out (1/0) breaks at each of them, even with `smooth unique`.
+  std::string panels, datablocks;
   const char* letters = "ab";
   int panel = 0;
   for (const FlowChoice& c : rule) {
@@ -435,24 +439,30 @@ bool write_flow_fidelity(const ShearResults& results, const std::string& folder,
         lo = std::min(lo, x / 1.5);
         hi = std::max(hi, x * 1.5);
       }
-    const std::string select = fmt::format(
-        "(abs($1 - {}) < 1e-9 && abs($2 - {}) < 1e-12 && abs($3 - {}) < 1e-12 && abs(${} - {}) < 1e-9 ? ${} : 1/0)",
-        format_number(c.s), format_number(c.mu), format_number(c.v_upp), over_fidelity ? 4 : 5, format_number(fixed),
-        over_fidelity ? 5 : 4);
+    std::vector<std::array<double, 4>> rows;  // x, mu~, its standard error, cost
+    for (const FlowFidelityPoint& p : points)
+      if (p.s == c.s && p.mu == c.mu && p.v_upp == c.v_upp &&
+          (over_fidelity ? p.dt_over_contact_time : p.spheres_per_body) == fixed)
+        rows.push_back({over_fidelity ? p.spheres_per_body : p.dt_over_contact_time, p.mu_tilde.mean, p.mu_tilde.sem,
+                        p.cost_seconds.mean});
+    std::sort(rows.begin(), rows.end());
+    const std::string block = fmt::format("$panel_{}", letters[panel]);
+    datablocks += block + " << EOD\n# x, mu~, standard error, CPU s per run\n";
+    for (const auto& r : rows) datablocks += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g}\n", r[0], r[1], r[2], r[3]);
+    datablocks += "EOD\n";
     panels += fmt::format(
         "  set label 1 '({}) s = {}, {{/Symbol m}} = {}, I = {:.2g}' at graph 0.04, graph 0.92\n"
         "  set xlabel '{}'\n"
         "  set xrange [{:.6g}:{:.6g}]\n  set offsets 0, 0, graph 0.1, graph 0.1\n"
         "  plot '+' using 1:({:.6g}):({:.6g}) with filledcurves lc rgb '{}' fs transparent solid 0.18 noborder "
         "notitle, \\\n"
-        "    'fidelity_flow.csv' skip 1 using {}:7:8 with yerrorlines lc rgb '{}' pt 13 ps 1.2 title 'μ̃', \\\n"
-        "    'fidelity_flow.csv' skip 1 using {}:12 axes x1y2 with linespoints lc rgb '#666666' pt 6 dt 2 "
-        "title 'CPU s per run'\n",
+        "    {} using 1:2:3 with yerrorlines lc rgb '{}' pt 13 ps 1.2 title 'μ̃', \\\n"
+        "    {} using 1:4 axes x1y2 with linespoints lc rgb '#666666' pt 6 dt 2 title 'CPU s per run'\n",
         letters[panel], format_number(c.s), format_number(c.mu), ref ? ref->inertial_number.mean : 0.0,
         over_fidelity ? fmt::format("spheres per clump (dt = {} t_c)", format_number(fixed))
                       : fmt::format("dt / t_c ({} spheres per clump)", format_number(fixed)),
         lo, hi, ref ? ref->mu_tilde.mean - ref->mu_tilde.sd : 0.0, ref ? ref->mu_tilde.mean + ref->mu_tilde.sd : 0.0,
-        shape_colour(c.s), select, shape_colour(c.s), select);
+        shape_colour(c.s), block, shape_colour(c.s), block);
     ++panel;
   }
   std::string gp = fmt::format(
@@ -460,6 +470,7 @@ bool write_flow_fidelity(const ShearResults& results, const std::string& folder,
       "# from {}; rerun here with `gnuplot fidelity_flow.gp`. Points: mean over seeds, error bars:\n"
       "# standard error; band: the reference's mean +- one seed standard deviation (the rule's tolerance).\n"
       "set datafile separator ','\n"
+      "{}"
       "set logscale x\n"
       "set logscale y2\n"
       "set ytics nomirror\n"
@@ -469,11 +480,11 @@ bool write_flow_fidelity(const ShearResults& results, const std::string& folder,
       "set key bottom right samplen 1.5\n"
       "do for [t in 'png svg'] {{\n"
       "  if (t eq 'png') {{\n    {}  }} else {{\n    {}  }}\n"
-      "  set multiplot layout {},1 margins 0.17,0.83,0.12,0.98 spacing 0,0.12\n"
+      "  set multiplot layout {},1 margins 0.17,0.79,0.12,0.98 spacing 0,0.12\n"
       "{}"
       "  unset multiplot\n"
       "}}\n",
-      results.folder, png_terminal(0.6 * panel + 0.15, "fidelity_flow.png"),
+      results.folder, datablocks, png_terminal(0.6 * panel + 0.15, "fidelity_flow.png"),
       svg_terminal(0.6 * panel + 0.15, "fidelity_flow.svg"), panel, panels);
   write_text(folder, "fidelity_flow.gp", gp);
   if (plot) run_gnuplot(folder, "fidelity_flow.gp");

@@ -120,7 +120,8 @@ void ShearProtocol::map_slots(const Engine& sim) {
 
 /// The share of the wall's area that the frozen bodies `ids` cover, each counted as the disc of
 /// its equal-volume sphere (density 1: volume = mass). A measure of how rough a frozen layer is,
-/// not an exact projected area: a dense layer of spheres covers about 0.6 by it.
+/// not an exact projected area: the 187-sphere cell's layers cover 0.44-0.78 by it, the s = 6
+/// cell's 0.45-0.87.
 static double layer_coverage(const SystemState& s, const std::vector<std::int64_t>& ids) {
   double covered = 0.0;
   for (std::size_t k = 0; k < s.bodies.size(); ++k)
@@ -154,9 +155,9 @@ void ShearProtocol::freeze(Engine& sim) {
                   fmt::format("the {} rough wall would be {} frozen bodies covering {:.2f} of the wall (equal-volume "
                               "discs over its area), under min_wall_coverage = {}: a layer that sparse is a smooth wall "
                               "with a few posts, which a sliding plug of grains jams against. The layer takes the bodies "
-                              "whose centre is within wall_layer = {} a of the flat wall at the end of the fill; a cube "
-                              "touching it with an edge or a corner has its centre sqrt(2) or sqrt(3) half-widths away: "
-                              "raise wall_layer to take every body that touches the wall",
+                              "whose centre is within wall_layer = {} a of the flat wall at the end of the fill, and a body "
+                              "touching it can have its centre as far away as its circumradius (2.0 a for an s = 6 body "
+                              "of size 1.4 on a corner): raise wall_layer to take every body that touches the wall",
                               which, count, coverage, settings_.min_wall_coverage, settings_.wall_layer));
   slots_built_at_ = -1;
   map_slots(sim);

@@ -99,7 +99,8 @@ struct ShearSettings {
   /// Pxx A / Gamma); the shear always uses gamma_factor and gamma_area.
   double fill_gamma_factor = 0.0;
   /// Each frozen layer must cover at least this share of its wall (equal-volume discs over the
-  /// area; a dense layer of spheres covers about 0.6), or the run stops when the fill ends.
+  /// area; the sphere cells' layers cover 0.44-0.78, the s = 6 cells' 0.45-0.87), or the run
+  /// stops when the fill ends.
   double min_wall_coverage = 0.4;
   double fill_tolerance = 0.05;    ///< relative, on the mean P of a measurement interval
   double fill_hold_time = 2.0;     ///< P stays within the tolerance this long to end the fill

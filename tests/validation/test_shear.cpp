@@ -169,7 +169,7 @@ TEST(Shear, TheServoAnswersAStressExcessAtTheStudysRateInAnyCrossSection) {
 }
 
 TEST(Shear, ARoughWallTooSparseIsRefusedWhenTheFillEnds) {
-  // The frictionless run's layers cover about 0.6 of each wall (equal-volume discs); asking for
+  // The frictionless run's layers cover 0.7-0.8 of each wall (equal-volume discs); asking for
   // more than a layer can cover stops the run at the end of the fill with the key to change.
   const nlohmann::json& walls = frictionless().result["rough_walls"];
   for (const char* key : {"coverage_lower", "coverage_upper"}) {
