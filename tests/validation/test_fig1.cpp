@@ -235,6 +235,14 @@ long spheres_in_clumps() {
 const std::vector<std::string> small_images = {"--shapes-width", "480", "--packing-size", "320",
                                                "--supersample",  "1"};
 
+/// superdem-fig1 on `results` into `out` with the test's renderer and small images.
+std::vector<std::string> fig1_args(const fs::path& results, const fs::path& out) {
+  std::vector<std::string> args = {SUPERDEM_FIG1_BINARY, results.string(), "-o", out.string(), "--renderer",
+                                   SUPERDEM_RENDER_BINARY};
+  args.insert(args.end(), small_images.begin(), small_images.end());
+  return args;
+}
+
 TEST(Fig1, PanelsAAndBFromTheFirstFinishedS6Mu0CaseAndItsFinalState) {
   const fs::path dir = scratch("ab");
   const Fixture f = make_campaign(dir, true);
@@ -243,9 +251,7 @@ TEST(Fig1, PanelsAAndBFromTheFirstFinishedS6Mu0CaseAndItsFinalState) {
 
   const fs::path out = dir / "fig1";
   const fs::path log = dir / "log.txt";
-  std::vector<std::string> args = {SUPERDEM_FIG1_BINARY, f.results.string(),    "-o", out.string(),
-                                   "--renderer",         SUPERDEM_RENDER_BINARY};
-  args.insert(args.end(), small_images.begin(), small_images.end());
+  std::vector<std::string> args = fig1_args(f.results, out);
   ASSERT_EQ(run(args, log), 0) << slurp(log);
   const std::string text = slurp(log);
   EXPECT_NE(text.find("panel c skipped: no finished s = 6 packing at mu = 1"), std::string::npos)
@@ -335,9 +341,7 @@ TEST(Fig1, ACampaignWithoutPackingsLeavesAnotherCampaignsPanelsBAndCAlone) {
   const Fixture f = make_campaign(dir, true);
   const fs::path out = dir / "fig1";
   const fs::path log = dir / "log.txt";
-  std::vector<std::string> args = {SUPERDEM_FIG1_BINARY, f.results.string(), "-o", out.string(),
-                                   "--renderer", SUPERDEM_RENDER_BINARY};
-  args.insert(args.end(), small_images.begin(), small_images.end());
+  std::vector<std::string> args = fig1_args(f.results, out);
   ASSERT_EQ(run(args, log), 0) << slurp(log);
   const std::string manifest = slurp(out / "fig1.csv");
   ASSERT_NE(manifest.find("\nb,"), std::string::npos) << manifest;

@@ -60,6 +60,19 @@ const Sheared& frictionless() {
   return run;
 }
 
+/// The case's settings with a fill that ends fast (its quality is not what these tests test).
+ShearSettings quick_fill_settings(const CaseConfig& c) {
+  ShearSettings settings = read_shear_settings(c.protocol, "/protocol");
+  settings.fill_hold_time = 0.1;
+  settings.fill_tolerance = 0.5;
+  return settings;
+}
+
+/// Advances through the fill (at most 100,000 intervals).
+void run_fill(ShearProtocol& protocol, Simulation& sim) {
+  for (int k = 0; k < 100000 && protocol.phase() == ShearPhase::fill; ++k) protocol.advance(sim);
+}
+
 double mean(const nlohmann::json& j) { return j.at("mean").get<double>(); }
 double error(const nlohmann::json& j) { return j.at("error").get<double>(); }
 
@@ -123,12 +136,9 @@ TEST(Shear, ProtocolStateRoundTripsBitForBit) {
   // exactly as the original.
   const CaseConfig c = read_case(shear_case(0.5, 1.0), ".");
   Simulation sim(initial_state(c), c.settings);
-  ShearSettings settings = read_shear_settings(c.protocol, "/protocol");
-  settings.fill_hold_time = 0.1;  // reach the shear phase fast: the fill's quality is not tested here
-  settings.fill_tolerance = 0.5;
+  const ShearSettings settings = quick_fill_settings(c);
   ShearProtocol protocol(settings);
-  int advances = 0;
-  while (protocol.phase() == ShearPhase::fill && advances < 100000) protocol.advance(sim), ++advances;
+  run_fill(protocol, sim);
   ASSERT_EQ(protocol.phase(), ShearPhase::shear);
   for (int k = 0; k < 20; ++k) protocol.advance(sim);
   Simulation copy(sim.snapshot(), sim.settings());
@@ -178,13 +188,11 @@ TEST(Shear, ARoughWallTooSparseIsRefusedWhenTheFillEnds) {
   }
   const CaseConfig c = read_case(shear_case(0.0, 1.0), ".");
   Simulation sim(initial_state(c), c.settings);
-  ShearSettings settings = read_shear_settings(c.protocol, "/protocol");
-  settings.fill_hold_time = 0.1;
-  settings.fill_tolerance = 0.5;
+  ShearSettings settings = quick_fill_settings(c);
   settings.min_wall_coverage = 0.95;
   ShearProtocol protocol(settings);
   try {
-    for (int k = 0; k < 100000 && protocol.phase() == ShearPhase::fill; ++k) protocol.advance(sim);
+    run_fill(protocol, sim);
     FAIL() << "the fill ended with a layer under min_wall_coverage and the run went on";
   } catch (const Error& e) {
     EXPECT_EQ(e.where(), "/protocol/wall_layer");
@@ -199,12 +207,10 @@ TEST(Shear, TheUpperWallSpeedsUpLinearlyOverRampTime) {
   // v_upp. The averaging cannot start before the ramp is over.
   const CaseConfig c = read_case(shear_case(0.5, 1.0), ".");
   Simulation sim(initial_state(c), c.settings);
-  ShearSettings settings = read_shear_settings(c.protocol, "/protocol");
-  settings.fill_hold_time = 0.1;
-  settings.fill_tolerance = 0.5;
+  ShearSettings settings = quick_fill_settings(c);
   settings.ramp_time = 1.0;
   ShearProtocol protocol(settings);
-  for (int k = 0; k < 100000 && protocol.phase() == ShearPhase::fill; ++k) protocol.advance(sim);
+  run_fill(protocol, sim);
   ASSERT_EQ(protocol.phase(), ShearPhase::shear);
   const double t0 = protocol.state_json().at("shear_started_time").get<double>();
   const double dt = sim.settings().dt;
