@@ -1,0 +1,91 @@
+# Fig. 4 (PHYSICS.md 7.4): made by superdem-fig4 from results/reduced_shear_s6; rerun here with `gnuplot fig4.gp`.
+# (a) mu~(I), lines: mu~ = mu~0 + d I^alpha per (s, mu) (fig4_fits.csv), open symbols at I = 0.16: mu~0.
+# (b) mu~/mu~0 - 1 of the mu = 0 groups, dashed: the study's 5 I^(1/2); inset: mu~ - mu~0, mu > 0.
+# Error bars: block errors of each run (mu~, and I in the bulk).
+set encoding utf8
+set datafile separator ','
+set logscale x
+set xrange [0.001:0.28800000000000003]
+set samples 400
+law1(x) = (x >= 0.003858743204085806 && x <= 0.02622794783208892) ? 0.41703031565066434 + 1.6497141771090225 * x**0.98709389230982969 : 1/0
+excess1(x) = (x >= 0.003858743204085806 && x <= 0.02622794783208892) ? 1.6497141771090225 * x**0.98709389230982969 : 1/0
+do for [t in 'png svg'] {
+  if (t eq 'png') {
+    set terminal pngcairo enhanced size 1020,1479 font 'DejaVu Sans,24' linewidth 3
+set output 'fig4.png'
+fs = 24
+  } else {
+    set terminal svg enhanced size 340,493 font 'DejaVu Sans,8' linewidth 1
+set output 'fig4.svg'
+fs = 8
+  }
+  small = sprintf(',%g', 0.8 * fs)
+  tiny = sprintf(',%g', 0.72 * fs)
+  set multiplot
+  set lmargin at screen 0.17
+  set rmargin at screen 0.97
+  set tmargin at screen 0.985
+  set bmargin at screen 0.555
+  set xtics ('' 1e-3, '' 1e-2, '' 1e-1) font ',' . fs offset 0, 0
+  set ytics auto font ',' . fs offset 0, 0
+  set format y '%g'
+  unset logscale y
+  set mxtics 10
+  set autoscale yfix
+  set offsets 0, 0, graph 0.45, graph 0.06
+  unset xlabel
+  set ylabel 'μ̃'
+  set key top left maxrows 4 samplen 1.6 spacing 0.95 font small reverse Left width -2
+  set label 1 '(a)' at graph 0.91, graph 0.9
+  plot \
+  'fig4.csv' skip 1 using ($1 == 0 ? $10 : 1/0):14:11:15 with xyerrorbars lc rgb '#1b9e77' pt 13 ps 1.8 notitle, \
+  'fig4.csv' skip 1 using ($1 == 1 ? $10 : 1/0):14:11:15 with xyerrorbars lc rgb '#1b9e77' pt 13 ps 1.8 notitle, \
+  law1(x) with lines lc rgb '#1b9e77' dt 2 notitle, \
+  'fig4_fits.csv' skip 1 using ($1 == 1 ? 0.16 : 1/0):11:12 with yerrorbars lc rgb '#1b9e77' pt 12 ps 2.4 notitle, \
+  'fig4.csv' skip 1 using ($1 == 2 ? $10 : 1/0):14:11:15 with xyerrorbars lc rgb '#1b9e77' pt 13 ps 1.8 notitle, \
+  'fig4.csv' skip 1 using ($1 == 3 ? $10 : 1/0):14:11:15 with xyerrorbars lc rgb '#1b9e77' pt 13 ps 1.8 notitle, \
+  keyentry with points lc rgb '#1b9e77' pt 13 ps 1.8 title 's = 6', \
+  keyentry with lines lc rgb '#000000' dt 1 title 'μ = 0', \
+  keyentry with lines lc rgb '#000000' dt 2 title 'μ = 0.1', \
+  keyentry with lines lc rgb '#000000' dt 3 title 'μ = 0.5', \
+  keyentry with lines lc rgb '#000000' dt 4 title 'μ = 1', \
+  keyentry with points lc rgb '#000000' pt 6 ps 2.4 title 'μ̃_0 (fit)'
+  set tmargin at screen 0.545
+  set bmargin at screen 0.085
+  set offsets 0, 0, graph 0.06, graph 0.06
+  set xtics ('10^{-3}' 1e-3, '10^{-2}' 1e-2, '10^{-1}' 1e-1)
+  set logscale y
+  set format y '10^{%T}'
+  set yrange [*:*]
+  set xlabel 'I'
+  set ylabel 'μ̃/μ̃_0 − 1'
+  set key bottom right samplen 1.6 spacing 0.95 font small reverse Left width 0 maxrows 6
+  set label 1 '(b)' at graph 0.04, graph 0.08
+  plot \
+  5 * x**0.5 with lines lc rgb '#808080' dt 2 title '5 I^{1/2} (study; no μ = 0 fit here)'
+  # inset of (b): the frictional groups, mu~ - mu~0 (points <= 0 cannot be drawn on log axes)
+  set lmargin at screen 0.31
+  set rmargin at screen 0.60
+  set tmargin at screen 0.535
+  set bmargin at screen 0.345
+  set xtics ('10^{-3}' 1e-3, '10^{-2}' 1e-2, '10^{-1}' 1e-1) font tiny offset 0, 0.4
+  set ytics 100 font tiny offset 0.6, 0
+  set format y '10^{%T}'
+  unset xlabel
+  unset ylabel
+  unset label 1
+  set key off
+  set label 2 'μ > 0: μ̃ − μ̃_0' at graph 0.05, graph 0.86 font tiny
+  set object 1 rectangle from graph 0, graph 0 to graph 1, graph 1 behind fc rgb '#ffffff' fs solid noborder
+  plot \
+  'fig4.csv' skip 1 using ($1 == 1 && $21 > 0 ? $10 : 1/0):($1 == 1 && $21 > 0 ? $21 : 1/0):($1 == 1 && $21 > 0 ? $22 : 1/0) with yerrorbars lc rgb '#1b9e77' pt 13 ps 1.2 notitle, \
+  excess1(x) with lines lc rgb '#1b9e77' dt 2 notitle, \
+  1/0 notitle
+  unset label 2
+  unset object 1
+  unset multiplot
+  unset label 1
+  set key default
+  unset logscale y
+  set ytics autofreq
+}
