@@ -9,6 +9,8 @@ set xrange [0.001:0.28800000000000003]
 set samples 400
 law1(x) = (x >= 0.003858743204085806 && x <= 0.02622794783208892) ? 0.41703031565066434 + 1.6497141771090225 * x**0.98709389230982969 : 1/0
 excess1(x) = (x >= 0.003858743204085806 && x <= 0.02622794783208892) ? 1.6497141771090225 * x**0.98709389230982969 : 1/0
+law2(x) = (x >= 0.0032931584633859802 && x <= 0.030252280757800017) ? 0.50269535475622251 + 0.30951163878570592 * x**0.7648959794768746 : 1/0
+excess2(x) = (x >= 0.0032931584633859802 && x <= 0.030252280757800017) ? 0.30951163878570592 * x**0.7648959794768746 : 1/0
 do for [t in 'png svg'] {
   if (t eq 'png') {
     set terminal pngcairo enhanced size 1020,1479 font 'DejaVu Sans,24' linewidth 3
@@ -43,6 +45,8 @@ fs = 8
   law1(x) with lines lc rgb '#1b9e77' dt 2 notitle, \
   'fig4_fits.csv' skip 1 using ($1 == 1 ? 0.16 : 1/0):11:12 with yerrorbars lc rgb '#1b9e77' pt 12 ps 2.4 notitle, \
   'fig4.csv' skip 1 using ($1 == 2 ? $10 : 1/0):14:11:15 with xyerrorbars lc rgb '#1b9e77' pt 13 ps 1.8 notitle, \
+  law2(x) with lines lc rgb '#1b9e77' dt 3 notitle, \
+  'fig4_fits.csv' skip 1 using ($1 == 2 ? 0.16 : 1/0):11:12 with yerrorbars lc rgb '#1b9e77' pt 12 ps 2.4 notitle, \
   'fig4.csv' skip 1 using ($1 == 3 ? $10 : 1/0):14:11:15 with xyerrorbars lc rgb '#1b9e77' pt 13 ps 1.8 notitle, \
   keyentry with points lc rgb '#1b9e77' pt 13 ps 1.8 title 's = 6', \
   keyentry with lines lc rgb '#000000' dt 1 title 'μ = 0', \
@@ -80,6 +84,8 @@ fs = 8
   plot \
   'fig4.csv' skip 1 using ($1 == 1 && $21 > 0 ? $10 : 1/0):($1 == 1 && $21 > 0 ? $21 : 1/0):($1 == 1 && $21 > 0 ? $22 : 1/0) with yerrorbars lc rgb '#1b9e77' pt 13 ps 1.2 notitle, \
   excess1(x) with lines lc rgb '#1b9e77' dt 2 notitle, \
+  'fig4.csv' skip 1 using ($1 == 2 && $21 > 0 ? $10 : 1/0):($1 == 2 && $21 > 0 ? $21 : 1/0):($1 == 2 && $21 > 0 ? $22 : 1/0) with yerrorbars lc rgb '#1b9e77' pt 13 ps 1.2 notitle, \
+  excess2(x) with lines lc rgb '#1b9e77' dt 3 notitle, \
   1/0 notitle
   unset label 2
   unset object 1
