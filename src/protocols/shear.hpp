@@ -29,8 +29,9 @@
 ///    the study's Gamma unscaled, a cell of 1/6 of its area answers a dilation demand six times
 ///    more slowly, and a grain lock that spans a thin periodic cell (which cannot buckle
 ///    sideways) has to push the wall away at v_upp times its dilation angle with a force of
-///    Gamma times that speed: about 5e4 kn a for s = 6 at v_upp = 2 in a 12 x 9 a cell, sphere
-///    overlaps of a quarter of their radius (measured, 2026-12-19, docs in campaigns/README.md).
+///    Gamma times that speed: about 5e4 (0.25 kn a) for s = 6 at v_upp = 2 in a 12 x 9 a cell,
+///    sphere overlaps of a quarter of their radius (measured 2026-12-19; README, "The shear
+///    protocol").
 ///    gamma_area = 0 turns the scaling off. P(t) is the force of the previous step (the servo is
 ///    explicit in time).
 ///    The same servo fills the cell: it starts from a dilute random placement and the upper wall
