@@ -48,6 +48,15 @@ std::vector<double> blocks_of(const std::vector<double>& series, std::size_t fir
 
 nlohmann::json me_json(const MeanError& m) { return {{"mean", m.mean}, {"error", m.error}}; }
 
+/// Per block |mean tau| / mean P (ShearProtocol's mu~; shear.hpp).
+std::vector<double> friction_blocks(const std::vector<double>& tau, const std::vector<double>& p, std::size_t first,
+                                    std::size_t last, std::size_t blocks) {
+  const std::vector<double> t = blocks_of(tau, first, last, blocks), q = blocks_of(p, first, last, blocks);
+  std::vector<double> out(t.size());
+  for (std::size_t b = 0; b < t.size(); ++b) out[b] = std::abs(t[b]) / q[b];
+  return out;
+}
+
 /// Least-squares line y = c + s x; returns the slope (NaN with fewer than 2 points).
 double slope(const std::vector<double>& x, const std::vector<double>& y) {
   const std::size_t n = x.size();
@@ -62,6 +71,12 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 }
 
 }  // namespace
+
+std::pair<double, double> wall_friction(const std::vector<double>& tau, const std::vector<double>& p,
+                                        std::size_t first, std::size_t last, std::size_t blocks) {
+  const MeanError m = block_mean(friction_blocks(tau, p, first, last, blocks));
+  return {m.mean, m.error};
+}
 
 std::string ShearProtocol::phase_name() const { return names[static_cast<int>(phase_)]; }
 
@@ -274,15 +289,14 @@ bool ShearProtocol::steady() {
   };
   const std::size_t a0 = index_of(end - 2 * w), a1 = index_of(end - w), a2 = index_of(end);
   if (a1 - a0 < 8 || a2 - a1 < 8) return false;
-  std::vector<double> mu(s_strain_.size());
-  for (std::size_t k = 0; k < mu.size(); ++k) mu[k] = std::abs(s_t_up_[k]) / s_p_up_[k];
-  auto compare = [&](const std::vector<double>& series) {
-    const MeanError m1 = block_mean(blocks_of(series, a0, a1, 4)), m2 = block_mean(blocks_of(series, a1, a2, 4));
+  auto compare = [](const std::vector<double>& first_blocks, const std::vector<double>& second_blocks) {
+    const MeanError m1 = block_mean(first_blocks), m2 = block_mean(second_blocks);
     const double tol = 2.0 * std::hypot(m1.error, m2.error);
     return std::make_tuple(std::abs(m1.mean - m2.mean) <= tol, m1, m2, tol);
   };
-  const auto [mu_ok, mu1, mu2, mu_tol] = compare(mu);
-  const auto [gap_ok, g1, g2, g_tol] = compare(s_gap_);
+  const auto [mu_ok, mu1, mu2, mu_tol] =
+      compare(friction_blocks(s_t_up_, s_p_up_, a0, a1, 4), friction_blocks(s_t_up_, s_p_up_, a1, a2, 4));
+  const auto [gap_ok, g1, g2, g_tol] = compare(blocks_of(s_gap_, a0, a1, 4), blocks_of(s_gap_, a1, a2, 4));
   steady_audit_ = {{"strain", strain_now},
                    {"windows", {end - 2 * w, end - w, end}},
                    {"mu", {{"previous", me_json(mu1)}, {"last", me_json(mu2)}, {"tolerance", mu_tol}, {"agree", mu_ok}}},
@@ -390,22 +404,18 @@ nlohmann::json ShearProtocol::result(const Engine& sim) const {
   if (phase_ != ShearPhase::done) return j;
   const std::size_t first = static_cast<std::size_t>(transient_samples_), last = s_strain_.size();
   const std::size_t nb = static_cast<std::size_t>(settings_.blocks);
-  std::vector<double> mu_up(last), mu_lo(last);
-  for (std::size_t k = 0; k < last; ++k) {
-    mu_up[k] = std::abs(s_t_up_[k]) / s_p_up_[k];
-    mu_lo[k] = std::abs(s_t_lo_[k]) / s_p_lo_[k];
-  }
   const MeanError gap_me = block_mean(blocks_of(s_gap_, first, last, nb));
   nlohmann::json wall;
   wall["p_upper"] = me_json(block_mean(blocks_of(s_p_up_, first, last, nb)));
   wall["tau_upper"] = me_json(block_mean(blocks_of(s_t_up_, first, last, nb)));
   wall["p_lower"] = me_json(block_mean(blocks_of(s_p_lo_, first, last, nb)));
   wall["tau_lower"] = me_json(block_mean(blocks_of(s_t_lo_, first, last, nb)));
-  wall["mu_upper"] = me_json(block_mean(blocks_of(mu_up, first, last, nb)));
-  wall["mu_lower"] = me_json(block_mean(blocks_of(mu_lo, first, last, nb)));
+  wall["mu_upper"] = me_json(block_mean(friction_blocks(s_t_up_, s_p_up_, first, last, nb)));
+  wall["mu_lower"] = me_json(block_mean(friction_blocks(s_t_lo_, s_p_lo_, first, last, nb)));
   wall["p_upper_kn_units"] = wall["p_upper"]["mean"].get<double>() / kn;
   wall["rule"] = "force of the grains on the frozen layer plus its flat wall, per area; tau is the y component "
-                 "(upper: as exerted on the wall, lower: minus it, so both have the sign of sigma_xy)";
+                 "(upper: as exerted on the wall, lower: minus it, so both have the sign of sigma_xy); mu per block "
+                 "= |mean tau| / mean P, then averaged over the blocks";
   j["wall_stress"] = wall;
   j["gap"] = me_json(gap_me);
   // Profiles and the bulk slab.

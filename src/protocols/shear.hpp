@@ -46,6 +46,11 @@
 ///    that, averaging starts anyway and the result says `steady_detected: false`.
 ///  - Averaging over `average_strain` in `blocks` blocks; every error is the standard error of
 ///    the block means (blocks long compared with the stress correlation strain, a few tenths).
+///  - mu~ of a wall is, per block, |<tau>| / <P> over the block's samples (the ratio of the mean
+///    stresses, the study's |sigma_xy| / sigma_xx), then averaged over the blocks; not the mean of
+///    the per-sample ratios, which is low when tau and P fluctuate together (3.8% for s = 6
+///    clumps, P varying by 17%; figures/fidelity/README.md, "Estimator"). The steady-state test
+///    uses the same estimator.
 ///  - Bulk stress: contacts between two mobile bodies whose branch midpoint lies in the bulk
 ///    slab (`bulk_margin` beyond both frozen layers), branch (x) force / V_slab, plus the kinetic
 ///    part sum m (v - <v>_bin)(v - <v>_bin) / V_slab of the mobile bodies whose centre lies in it.
@@ -75,6 +80,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dynamics/simulation.hpp"
@@ -180,6 +186,12 @@ class ShearProtocol {
   std::vector<std::vector<double>> profile_;  ///< [block][bin * 15 + k]
   std::vector<std::vector<double>> bulk_;     ///< [block]: 9 contact virial / V sums, sample count, slab volume sum
 };
+
+/// mu~ of a wall from its samples [first, last) cut into `blocks` equal runs: per block
+/// |mean tau| / mean P, then the mean of the blocks and its standard error (as {mean, error}).
+/// Empty blocks (fewer samples than blocks) give {0, 0}.
+std::pair<double, double> wall_friction(const std::vector<double>& tau, const std::vector<double>& p,
+                                        std::size_t first, std::size_t last, std::size_t blocks);
 
 ShearSettings read_shear_settings(const nlohmann::json& object, const std::string& path);
 nlohmann::json shear_settings_json(const ShearSettings& s);

@@ -7,11 +7,15 @@
 //    the normal stress equals the servo's target Pxx on both walls and in the bulk;
 //  - frictionless spheres follow Peyneau & Roux (2008): mu~ = 0.1 + 0.5 I^0.5 (mu0 = 0.1,
 //    d = 5 mu0, alpha = 0.5; PHYSICS.md §8), here within 0.03 (a small cell);
-//  - the protocol's state round-trips through its JSON: a copy continues bit for bit.
+//  - the protocol's state round-trips through its JSON: a copy continues bit for bit;
+//  - mu~ is the ratio of the mean stresses per block, not the mean of per-sample ratios (a series
+//    whose two estimators differ by a known amount), and wall and bulk mu~ agree.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
+#include <tuple>
+#include <vector>
 
 #include "dynamics/simulation.hpp"
 #include "io/case_config.hpp"
@@ -112,6 +116,7 @@ TEST(Shear, WallAndBulkStressesAgree) {
   agree(w["tau_upper"], b["sigma_xy"], "shear stress, upper wall vs bulk");
   agree(w["p_upper"], b["sigma_xx"], "normal stress, upper wall vs bulk");
   agree(w["p_upper"], w["p_lower"], "normal stress, upper vs lower wall");
+  agree(r["mu"], b["mu"], "mu~, upper wall vs bulk");
   // The servo holds Pxx = 1e-3 kn = 200.
   EXPECT_LT(std::abs(mean(w["p_upper"]) - 200.0), 3.0 * error(w["p_upper"]));
   // The bulk stress is symmetric for spheres (torque balance of frictionless contacts).
@@ -129,6 +134,31 @@ TEST(Shear, FrictionlessSpheresFollowPeyneauRoux) {
   EXPECT_GT(i, 1e-3);
   EXPECT_LT(i, 3e-2);
   EXPECT_NEAR(mu, expected, 0.03);
+}
+
+TEST(Shear, WallFrictionIsTheRatioOfTheMeanStressesOfEachBlock) {
+  // tau = 3 throughout while P alternates 1, 3: the mean of the per-sample ratios is 2 (the
+  // estimator before 2026-12-19), the ratio of the means 3 / 2. Four blocks of six samples.
+  std::vector<double> tau(24, -3.0), p(24);
+  for (std::size_t k = 0; k < p.size(); ++k) p[k] = k % 2 == 0 ? 1.0 : 3.0;
+  auto [mu, err] = wall_friction(tau, p, 0, 24, 4);
+  EXPECT_DOUBLE_EQ(mu, 1.5);
+  EXPECT_DOUBLE_EQ(err, 0.0);
+  // Blocks of different ratios: block b has tau = b + 1, P = 2 (mu 0.5, 1, 1.5, 2; mean 1.25,
+  // standard error sqrt(var / n) = sqrt((0.5625 + 0.0625) * 2 / 3 / 4)).
+  for (std::size_t k = 0; k < tau.size(); ++k) {
+    tau[k] = static_cast<double>(k / 6 + 1);
+    p[k] = 2.0;
+  }
+  std::tie(mu, err) = wall_friction(tau, p, 0, 24, 4);
+  EXPECT_DOUBLE_EQ(mu, 1.25);
+  EXPECT_NEAR(err, std::sqrt((0.5625 + 0.0625) * 2.0 / 3.0 / 4.0), 1e-15);
+  // Only the samples [first, last) count: the first six (block 0) dropped, three blocks of six.
+  std::tie(mu, err) = wall_friction(tau, p, 6, 24, 3);
+  EXPECT_DOUBLE_EQ(mu, 1.5);
+  // Fewer samples than blocks: nothing to average.
+  std::tie(mu, err) = wall_friction(tau, p, 0, 3, 4);
+  EXPECT_EQ(mu, 0.0);
 }
 
 TEST(Shear, ProtocolStateRoundTripsBitForBit) {
