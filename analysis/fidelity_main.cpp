@@ -9,18 +9,18 @@ int main(int argc, char** argv) {
   using namespace superdem::analysis;
   return figure_command(
       argc, argv, "fidelity", "Speed against accuracy: phi, z, face-face fraction and cost against clump fidelity", {},
-      [](const std::string& program, const std::string& folder, const std::string& out, bool plot) {
-        const CampaignResults results = read_campaign_results(folder);
+      [](const std::string& program, const std::vector<std::string>& folders, const std::string& out, bool plot) {
+        const CampaignResults results = read_campaign_results(folders);
         for (const SkippedCase& s : results.skipped)
           fmt::print("{}: skipped case {}: {}\n", program, s.id, s.reason);
-        const ShearResults flows = read_shear_results(folder);
+        const ShearResults flows = read_shear_results(folders);
         const bool packings = write_fidelity(results, out, plot);
         const bool flow = write_flow_fidelity(flows, out, plot);
         if (!packings && !flow) {
           fmt::print(stderr,
                      "{}: no data: no shape of {} was packed at three or more fidelities, and no flow was run "
                      "at two fidelities or time steps\n",
-                     program, folder);
+                     program, joined(folders));
           return exit_no_data;
         }
         for (const FlowChoice& c : flow_fidelity_rule(reduce_flow_fidelity(flows)))

@@ -31,9 +31,9 @@ int main(int argc, char** argv) {
         app->add_option("--supersample", options.supersample, "k x k supersampling")
             ->capture_default_str();
       },
-      [&](const std::string& program, const std::string& results_folder, const std::string& out,
+      [&](const std::string& program, const std::vector<std::string>& results_folders, const std::string& out,
           bool plot) {
-        const CampaignResults results = read_campaign_results(results_folder);
+        const CampaignResults results = read_campaign_results(results_folders);
         // A campaign without packings (a shear campaign) would remake panel a alone and drop the
         // rows of panels b, c that another campaign drew into this folder: leave those as they are.
         if (results.packings.empty()) {
@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
             fmt::print(stderr,
                        "{}: no data: no packing in {}; {}/ holds panels b, c of another campaign and is left as it "
                        "is\n",
-                       program, results_folder, out);
+                       program, joined(results_folders), out);
             return exit_no_data;
           }
         }

@@ -144,6 +144,27 @@ ShearResults read_shear_results(const std::string& folder, RateChoice rate) {
   return out;
 }
 
+ShearResults read_shear_results(const std::vector<std::string>& folders, RateChoice rate) {
+  if (folders.size() == 1) return read_shear_results(folders.front(), rate);
+  std::vector<std::string> names;
+  for (const std::string& f : folders) names.push_back(read_campaign_index(f).name);
+  check_distinct_campaigns(folders, names);
+  ShearResults out;
+  for (const std::string& f : folders) {
+    ShearResults part = read_shear_results(f, rate);
+    out.folder += (out.folder.empty() ? "" : " + ") + part.folder;
+    out.name += (out.name.empty() ? "" : " + ") + part.name;
+    for (ShearCase& c : part.cases) {
+      c.id = merged_id(part.name, c.id, folders.size());
+      out.cases.push_back(std::move(c));
+    }
+    for (SkippedCase& c : part.unfinished)
+      out.unfinished.push_back({merged_id(part.name, c.id, folders.size()), c.reason});
+    out.other_cases += part.other_cases;
+  }
+  return out;
+}
+
 std::string rule_name(Mu0Rule rule) { return rule == Mu0Rule::no_curvature ? "no_curvature" : "linear_intercept"; }
 
 std::vector<RheologyGroup> fit_groups(const ShearResults& results, const superdem::RheologyOptions& options) {
@@ -236,13 +257,13 @@ int shear_figure_main(int argc, char** argv, const std::string& figure, const st
         ->capture_default_str();
   };
   return figure_command(argc, argv, figure, description, add_options,
-                        [&](const std::string& program, const std::string& results_folder, const std::string& out,
-                            bool plot) {
+                        [&](const std::string& program, const std::vector<std::string>& results_folders,
+                            const std::string& out, bool plot) {
     options.rate = rate == "nominal" ? RateChoice::nominal : RateChoice::bulk;
-    const ShearResults results = read_shear_results(results_folder, options.rate);
+    const ShearResults results = read_shear_results(results_folders, options.rate);
     if (results.cases.empty()) {
       fmt::print(stderr, "{}: no data: no finished shear case in {} ({} other finished, {} unfinished)\n", program,
-                 results_folder, results.other_cases, results.unfinished.size());
+                 joined(results_folders), results.other_cases, results.unfinished.size());
       return exit_no_data;
     }
     for (const SkippedCase& s : results.unfinished) fmt::print("{}: skipped case {}: {}\n", program, s.id, s.reason);

@@ -69,6 +69,10 @@ struct ShearResults {
 
 ShearResults read_shear_results(const std::string& folder, RateChoice rate = RateChoice::bulk);
 
+/// Several campaigns' flows read as one, as read_campaign_results(folders) does (results.hpp):
+/// ids prefixed with the campaign's name when there are two or more folders.
+ShearResults read_shear_results(const std::vector<std::string>& folders, RateChoice rate = RateChoice::bulk);
+
 /// One (s, fidelity, mu) group: its points (sorted by I) and the rheology fit.
 struct RheologyGroup {
   int series = 0;           ///< 0, 1, ... in the order of the groups

@@ -145,6 +145,38 @@ CampaignResults read_campaign_results(const std::string& folder) {
   return out;
 }
 
+std::string merged_id(const std::string& name, const std::string& id, std::size_t campaigns) {
+  return campaigns > 1 ? name + "/" + id : id;
+}
+
+void check_distinct_campaigns(const std::vector<std::string>& folders, const std::vector<std::string>& names) {
+  if (folders.empty()) throw Error("RESULTS", "no results folder given");
+  for (std::size_t a = 0; a < names.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (names[a] == names[b])
+        throw Error(folders[a], fmt::format("holds campaign {}, as {} does: a campaign can be read only once",
+                                            names[a], folders[b]));
+}
+
+CampaignResults read_campaign_results(const std::vector<std::string>& folders) {
+  if (folders.size() == 1) return read_campaign_results(folders.front());
+  std::vector<std::string> names;
+  for (const std::string& f : folders) names.push_back(read_campaign_index(f).name);
+  check_distinct_campaigns(folders, names);
+  CampaignResults out;
+  for (const std::string& f : folders) {
+    CampaignResults part = read_campaign_results(f);
+    out.folder += (out.folder.empty() ? "" : " + ") + part.folder;
+    out.name += (out.name.empty() ? "" : " + ") + part.name;
+    for (PackingCase& c : part.packings) {
+      c.id = merged_id(part.name, c.id, folders.size());
+      out.packings.push_back(std::move(c));
+    }
+    for (SkippedCase& c : part.skipped) out.skipped.push_back({merged_id(part.name, c.id, folders.size()), c.reason});
+  }
+  return out;
+}
+
 CampaignIndex read_campaign_index(const std::string& folder) {
   CampaignIndex out;
   out.folder = folder;

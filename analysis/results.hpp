@@ -50,6 +50,20 @@ struct CampaignResults {
 /// Reads the index and every finished case (see the guarantees above).
 CampaignResults read_campaign_results(const std::string& folder);
 
+/// Several campaigns' results read as one (a figure drawn from several campaigns, e.g. one
+/// flow campaign per shape): the cases in the order of `folders`; with two or more folders each
+/// id is prefixed with its campaign's name and a slash ("reduced_shear_s6/mu0_v_upp1_seed1"),
+/// `folder` and `name` are the folders' and names joined by " + ". One folder reads as the
+/// overload above. No folder, or the same campaign twice, is a superdem::Error.
+CampaignResults read_campaign_results(const std::vector<std::string>& folders);
+
+/// The id of a case of campaign `name` among `campaigns` campaigns read together (above).
+std::string merged_id(const std::string& name, const std::string& id, std::size_t campaigns);
+
+/// Throws a superdem::Error when `folders` is empty or names one campaign twice (by its index's
+/// name); `names` are the folders' campaign names in the same order.
+void check_distinct_campaigns(const std::vector<std::string>& folders, const std::vector<std::string>& names);
+
 /// One case as the campaign index lists it, whatever its protocol (for the flow figures, whose
 /// cases read_campaign_results skips): the id and parameters, checked as read_campaign_results
 /// checks them (a valid id, parameters an object), and where its result is.

@@ -1,5 +1,7 @@
-// superdem figures RESULTS_OR_CAMPAIGN [-o DIR]: runs every analysis binary (analysis/, one per
-// figure of the study) that has data in a campaign's results, each into DIR/figN/.
+// superdem figures RESULTS_OR_CAMPAIGN... [-o DIR]: runs every analysis binary (analysis/, one per
+// figure of the study) that has data in a campaign's results, each into DIR/figN/. Several
+// campaigns are drawn together (e.g. one flow campaign per shape into one Fig. 4): each binary
+// gets every results folder.
 //
 // The binaries are separate programs (they plot through gnuplot, and each figure can be remade
 // alone); they are found beside this executable or in analysis/ beside it (the build tree's
@@ -72,12 +74,13 @@ int run_binary(const std::vector<std::string>& args) {
 int figures_command(int argc, char** argv) {
   CLI::App app{"Every figure with data in a campaign's results (analysis binaries, gnuplot)",
                "superdem figures"};
-  std::string source;
+  std::vector<std::string> sources;
   std::string out = "figures";
   std::string results_root = "results";
   bool no_plot = false;
-  app.add_option("RESULTS_OR_CAMPAIGN", source,
-                 "a results folder (results/<campaign>, with campaign.json) or a campaign file")
+  app.add_option("RESULTS_OR_CAMPAIGN", sources,
+                 "a results folder (results/<campaign>, with campaign.json) or a campaign file; several are "
+                 "drawn together")
       ->required();
   app.add_option("-o,--output", out, "figures go to DIR/fig1, DIR/fig2, ...")
       ->capture_default_str();
@@ -91,40 +94,50 @@ int figures_command(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
 
-  std::string folder;
-  if (fs::is_directory(source)) {
-    folder = source;
-    if (!fs::exists(fs::path(folder) / "campaign.json"))
-      throw Error(source, "has no campaign.json: not a campaign's results folder");
-  } else if (fs::is_regular_file(source)) {
-    const Campaign campaign = read_campaign(source);
-    folder = (fs::path(results_root) / campaign.name).string();
-    if (!fs::exists(fs::path(folder) / "campaign.json"))
-      throw Error(folder, "no results yet for campaign " + campaign.name +
-                              " (superdem campaign run " + source + ")");
-  } else {
-    throw Error(source, "is neither a results folder nor a campaign file");
+  std::vector<std::string> folders;
+  for (const std::string& source : sources) {
+    std::string folder;
+    if (fs::is_directory(source)) {
+      folder = source;
+      if (!fs::exists(fs::path(folder) / "campaign.json"))
+        throw Error(source, "has no campaign.json: not a campaign's results folder");
+    } else if (fs::is_regular_file(source)) {
+      const Campaign campaign = read_campaign(source);
+      folder = (fs::path(results_root) / campaign.name).string();
+      if (!fs::exists(fs::path(folder) / "campaign.json"))
+        throw Error(folder, "no results yet for campaign " + campaign.name +
+                                " (superdem campaign run " + source + ")");
+    } else {
+      throw Error(source, "is neither a results folder nor a campaign file");
+    }
+    for (const std::string& f : folders)
+      if (fs::equivalent(f, folder)) throw Error(source, "names the results folder " + folder + " a second time");
+    folders.push_back(folder);
   }
+  std::string all;
+  for (const std::string& f : folders) all += (all.empty() ? "" : " + ") + f;
   std::vector<std::string> binaries;
   for (const std::string& figure : analysis_figures) binaries.push_back(find_binary(figure));
 
   int made = 0, failed = 0;
   for (std::size_t k = 0; k < analysis_figures.size(); ++k) {
     const std::string target = (fs::path(out) / analysis_figures[k]).string();
-    std::vector<std::string> args = {binaries[k], folder, "-o", target};
+    std::vector<std::string> args = {binaries[k]};
+    args.insert(args.end(), folders.begin(), folders.end());
+    args.insert(args.end(), {"-o", target});
     if (no_plot) args.push_back("--no-plot");
     const int code = run_binary(args);
     if (code == 0) {
       ++made;
     } else if (code == exit_no_data) {
-      fmt::print("superdem figures: {}: no data in {}, skipped\n", analysis_figures[k], folder);
+      fmt::print("superdem figures: {}: no data in {}, skipped\n", analysis_figures[k], all);
     } else {
       ++failed;
       fmt::print(stderr, "superdem figures: {} failed (exit code {})\n", analysis_figures[k], code);
     }
   }
   fmt::print("superdem figures: {} made, {} failed, {} without data, from {} into {}/\n", made,
-             failed, analysis_figures.size() - made - failed, folder, out);
+             failed, analysis_figures.size() - made - failed, all, out);
   return failed > 0 ? 1 : 0;
 }
 

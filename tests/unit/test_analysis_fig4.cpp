@@ -51,6 +51,33 @@ class AnalysisFig4 : public ::testing::Test {
 };
 std::string* AnalysisFig4::out_ = nullptr;
 
+TEST(AnalysisShear, SeveralCampaignsAreReadAsOneWithTheirNamesInTheIds) {
+  // shear_campaign (20 flows: s = 2, 3, 6) and shear_too_few (2 flows at s = 2, mu = 0): one
+  // Fig. 4 of 22 points, the s = 2, mu = 0 group holding both campaigns' points.
+  const ShearResults r = read_shear_results(std::vector<std::string>{fixture("shear_campaign"), fixture("shear_too_few")});
+  EXPECT_EQ(r.name, "shear_fixture + shear_too_few");
+  ASSERT_EQ(r.cases.size(), 22u);
+  EXPECT_EQ(r.cases.front().id.rfind("shear_fixture/", 0), 0u) << r.cases.front().id;
+  EXPECT_EQ(r.cases.back().id, "shear_too_few/s2_mu0_I1");
+  EXPECT_EQ(r.other_cases, 1);
+  ASSERT_EQ(r.unfinished.size(), 1u);
+  EXPECT_EQ(r.unfinished[0].id, "shear_fixture/s6_mu0_I6");
+  std::size_t sphere_mu0 = 0;
+  for (const RheologyGroup& g : fit_groups(r))
+    if (g.s == 2.0 && g.mu == 0.0) sphere_mu0 = g.points.size();
+  EXPECT_EQ(sphere_mu0, 8u);  // 6 + 2
+  // One folder reads as before: no prefix.
+  EXPECT_EQ(read_shear_results(std::vector<std::string>{fixture("shear_too_few")}).cases.front().id, "s2_mu0_I0");
+  // The same campaign twice, or none, is refused.
+  std::string e = error_of([] {
+    read_shear_results(std::vector<std::string>{fixture("shear_too_few"), fixture("shear_too_few")});
+  });
+  EXPECT_NE(e.find("holds campaign shear_too_few"), std::string::npos) << e;
+  EXPECT_NE(e.find("a campaign can be read only once"), std::string::npos) << e;
+  e = error_of([] { read_campaign_results(std::vector<std::string>{}); });
+  EXPECT_NE(e.find("no results folder given"), std::string::npos) << e;
+}
+
 TEST(AnalysisShear, ReadsShearCasesAndSetsTheOthersAside) {
   const ShearResults r = read_shear_results(fixture("shear_campaign"));
   EXPECT_EQ(r.name, "shear_fixture");

@@ -110,3 +110,26 @@ TEST(AnalysisFigures, SuperdemFiguresRunsTheFlowFigures) {
   std::filesystem::remove_all(out + "_packings");
   std::filesystem::remove(log);
 }
+
+TEST(AnalysisFigures, SuperdemFiguresDrawsSeveralCampaignsTogether) {
+  const std::string out = fresh_folder("figures_two");
+  const std::string log = out + ".log";
+  ASSERT_EQ(run_process({SUPERDEM_BINARY, "figures", fixture("shear_campaign"), fixture("shear_too_few"), "-o", out,
+                         "--no-plot"},
+                        log),
+            0)
+      << read_text(log);
+  const std::string csv = read_text(out + "/fig4/fig4.csv");
+  EXPECT_NE(csv.find(",shear_too_few/s2_mu0_I1,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",shear_fixture/s2_mu0_I0,"), std::string::npos) << csv;
+  EXPECT_NE(read_text(log).find("shear_campaign + "), std::string::npos) << read_text(log);
+  // The same folder twice: refused before any figure is made.
+  const std::string again = out + "_again";
+  EXPECT_EQ(run_process({SUPERDEM_BINARY, "figures", fixture("shear_too_few"), fixture("shear_too_few"), "-o", again},
+                        log),
+            2);
+  EXPECT_NE(read_text(log).find("a second time"), std::string::npos) << read_text(log);
+  EXPECT_FALSE(std::filesystem::exists(again));
+  std::filesystem::remove_all(out);
+  std::filesystem::remove(log);
+}
