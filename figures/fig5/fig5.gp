@@ -1,4 +1,4 @@
-# Fig. 5 (PHYSICS.md 7.5): made by superdem-fig5 from results/reduced_shear_spheres; rerun here with `gnuplot fig5.gp`.
+# Fig. 5 (PHYSICS.md 7.5): made by superdem-fig5 from results/reduced_shear_spheres + results/reduced_shear_s3 + results/reduced_shear_s4.5 + results/reduced_shear_s6; rerun here with `gnuplot fig5.gp`.
 # The fit parameters of mu~ = mu~0 + d I^alpha (fig5.csv) against mu; mu = 0 is drawn at 5e-4.
 # Error bars: the fits' resampling errors. Open symbols: the study's values (fig5_study.csv).
 set encoding utf8
@@ -29,16 +29,28 @@ fs = 8
   plot \
   'fig5_study.csv' skip 1 using (strcol(1) eq 'mu0' && column(2) == 2 && strcol(3) eq '' ? $5 : 1/0):(strcol(1) eq 'mu0' && column(2) == 2 && strcol(3) eq '' ? $6 : 1/0):(strcol(1) eq 'mu0' && column(2) == 2 && strcol(3) eq '' ? $7 : 1/0) with yerrorbars lc rgb '#000000' pt 6 ps 2.4 notitle, \
   'fig5.csv' skip 1 using (column(3) == 2 && strcol(4) eq '' ? $6 : 1/0):(column(3) == 2 && strcol(4) eq '' ? $11 : 1/0):(column(3) == 2 && strcol(4) eq '' ? $12 : 1/0) with yerrorlines lc rgb '#000000' pt 7 ps 1.8 dt 1 title 's = 2', \
+  'fig5_study.csv' skip 1 using (strcol(1) eq 'mu0' && column(2) == 3 && strcol(3) eq '' ? $5 : 1/0):(strcol(1) eq 'mu0' && column(2) == 3 && strcol(3) eq '' ? $6 : 1/0):(strcol(1) eq 'mu0' && column(2) == 3 && strcol(3) eq '' ? $7 : 1/0) with yerrorbars lc rgb '#7570b3' pt 8 ps 2.4 notitle, \
+  'fig5.csv' skip 1 using (column(3) == 3 && strcol(4) eq '' ? $6 : 1/0):(column(3) == 3 && strcol(4) eq '' ? $11 : 1/0):(column(3) == 3 && strcol(4) eq '' ? $12 : 1/0) with yerrorlines lc rgb '#7570b3' pt 9 ps 1.8 dt 1 title 's = 3', \
+  'fig5_study.csv' skip 1 using (strcol(1) eq 'mu0' && column(2) == 4.5 && strcol(3) eq '' ? $5 : 1/0):(strcol(1) eq 'mu0' && column(2) == 4.5 && strcol(3) eq '' ? $6 : 1/0):(strcol(1) eq 'mu0' && column(2) == 4.5 && strcol(3) eq '' ? $7 : 1/0) with yerrorbars lc rgb '#e7298a' pt 10 ps 2.4 notitle, \
+  'fig5.csv' skip 1 using (column(3) == 4.5 && strcol(4) eq '' ? $6 : 1/0):(column(3) == 4.5 && strcol(4) eq '' ? $11 : 1/0):(column(3) == 4.5 && strcol(4) eq '' ? $12 : 1/0) with yerrorlines lc rgb '#e7298a' pt 11 ps 1.8 dt 1 title 's = 4.5', \
+  'fig5_study.csv' skip 1 using (strcol(1) eq 'mu0' && column(2) == 6 && strcol(3) eq '' ? $5 : 1/0):(strcol(1) eq 'mu0' && column(2) == 6 && strcol(3) eq '' ? $6 : 1/0):(strcol(1) eq 'mu0' && column(2) == 6 && strcol(3) eq '' ? $7 : 1/0) with yerrorbars lc rgb '#1b9e77' pt 12 ps 2.4 notitle, \
+  'fig5.csv' skip 1 using (column(3) == 6 && strcol(4) eq '' ? $6 : 1/0):(column(3) == 6 && strcol(4) eq '' ? $11 : 1/0):(column(3) == 6 && strcol(4) eq '' ? $12 : 1/0) with yerrorlines lc rgb '#1b9e77' pt 13 ps 1.8 dt 1 title 's = 6', \
   keyentry with points lc rgb '#000000' pt 6 ps 2.4 title 'study, refs.'
   set key off
   set logscale y
-  set yrange [0.1995:3.129]
+  set yrange [0.1914:2919]
   set format y '%g'
   set ylabel 'd'
   set label 1 '(b)' at graph 0.93, graph 0.1
   plot \
   'fig5_study.csv' skip 1 using (strcol(1) eq 'd' && column(2) == 2 && strcol(3) eq '' ? $5 : 1/0):(strcol(1) eq 'd' && column(2) == 2 && strcol(3) eq '' ? $6 : 1/0):(strcol(1) eq 'd' && column(2) == 2 && strcol(3) eq '' ? $7 : 1/0) with yerrorbars lc rgb '#000000' pt 6 ps 2.4 notitle, \
   'fig5.csv' skip 1 using (column(3) == 2 && strcol(4) eq '' ? $6 : 1/0):(column(3) == 2 && strcol(4) eq '' ? $13 : 1/0):(column(3) == 2 && strcol(4) eq '' ? $14 : 1/0) with yerrorlines lc rgb '#000000' pt 7 ps 1.8 dt 1 notitle, \
+  'fig5_study.csv' skip 1 using (strcol(1) eq 'd' && column(2) == 3 && strcol(3) eq '' ? $5 : 1/0):(strcol(1) eq 'd' && column(2) == 3 && strcol(3) eq '' ? $6 : 1/0):(strcol(1) eq 'd' && column(2) == 3 && strcol(3) eq '' ? $7 : 1/0) with yerrorbars lc rgb '#7570b3' pt 8 ps 2.4 notitle, \
+  'fig5.csv' skip 1 using (column(3) == 3 && strcol(4) eq '' ? $6 : 1/0):(column(3) == 3 && strcol(4) eq '' ? $13 : 1/0):(column(3) == 3 && strcol(4) eq '' ? $14 : 1/0) with yerrorlines lc rgb '#7570b3' pt 9 ps 1.8 dt 1 notitle, \
+  'fig5_study.csv' skip 1 using (strcol(1) eq 'd' && column(2) == 4.5 && strcol(3) eq '' ? $5 : 1/0):(strcol(1) eq 'd' && column(2) == 4.5 && strcol(3) eq '' ? $6 : 1/0):(strcol(1) eq 'd' && column(2) == 4.5 && strcol(3) eq '' ? $7 : 1/0) with yerrorbars lc rgb '#e7298a' pt 10 ps 2.4 notitle, \
+  'fig5.csv' skip 1 using (column(3) == 4.5 && strcol(4) eq '' ? $6 : 1/0):(column(3) == 4.5 && strcol(4) eq '' ? $13 : 1/0):(column(3) == 4.5 && strcol(4) eq '' ? $14 : 1/0) with yerrorlines lc rgb '#e7298a' pt 11 ps 1.8 dt 1 notitle, \
+  'fig5_study.csv' skip 1 using (strcol(1) eq 'd' && column(2) == 6 && strcol(3) eq '' ? $5 : 1/0):(strcol(1) eq 'd' && column(2) == 6 && strcol(3) eq '' ? $6 : 1/0):(strcol(1) eq 'd' && column(2) == 6 && strcol(3) eq '' ? $7 : 1/0) with yerrorbars lc rgb '#1b9e77' pt 12 ps 2.4 notitle, \
+  'fig5.csv' skip 1 using (column(3) == 6 && strcol(4) eq '' ? $6 : 1/0):(column(3) == 6 && strcol(4) eq '' ? $13 : 1/0):(column(3) == 6 && strcol(4) eq '' ? $14 : 1/0) with yerrorlines lc rgb '#1b9e77' pt 13 ps 1.8 dt 1 notitle, \
   1/0 notitle
   set xtics ('0' 5e-4, '10^{-3}' 1e-3, '10^{-2}' 1e-2, '10^{-1}' 0.1, '1' 1)
   unset logscale y
@@ -49,6 +61,12 @@ fs = 8
   plot \
   'fig5_study.csv' skip 1 using (strcol(1) eq 'alpha' && column(2) == 2 && strcol(3) eq '' ? $5 : 1/0):(strcol(1) eq 'alpha' && column(2) == 2 && strcol(3) eq '' ? $6 : 1/0):(strcol(1) eq 'alpha' && column(2) == 2 && strcol(3) eq '' ? $7 : 1/0) with yerrorbars lc rgb '#000000' pt 6 ps 2.4 notitle, \
   'fig5.csv' skip 1 using (column(3) == 2 && strcol(4) eq '' ? $6 : 1/0):(column(3) == 2 && strcol(4) eq '' ? $15 : 1/0):(column(3) == 2 && strcol(4) eq '' ? $16 : 1/0) with yerrorlines lc rgb '#000000' pt 7 ps 1.8 dt 1 notitle, \
+  'fig5_study.csv' skip 1 using (strcol(1) eq 'alpha' && column(2) == 3 && strcol(3) eq '' ? $5 : 1/0):(strcol(1) eq 'alpha' && column(2) == 3 && strcol(3) eq '' ? $6 : 1/0):(strcol(1) eq 'alpha' && column(2) == 3 && strcol(3) eq '' ? $7 : 1/0) with yerrorbars lc rgb '#7570b3' pt 8 ps 2.4 notitle, \
+  'fig5.csv' skip 1 using (column(3) == 3 && strcol(4) eq '' ? $6 : 1/0):(column(3) == 3 && strcol(4) eq '' ? $15 : 1/0):(column(3) == 3 && strcol(4) eq '' ? $16 : 1/0) with yerrorlines lc rgb '#7570b3' pt 9 ps 1.8 dt 1 notitle, \
+  'fig5_study.csv' skip 1 using (strcol(1) eq 'alpha' && column(2) == 4.5 && strcol(3) eq '' ? $5 : 1/0):(strcol(1) eq 'alpha' && column(2) == 4.5 && strcol(3) eq '' ? $6 : 1/0):(strcol(1) eq 'alpha' && column(2) == 4.5 && strcol(3) eq '' ? $7 : 1/0) with yerrorbars lc rgb '#e7298a' pt 10 ps 2.4 notitle, \
+  'fig5.csv' skip 1 using (column(3) == 4.5 && strcol(4) eq '' ? $6 : 1/0):(column(3) == 4.5 && strcol(4) eq '' ? $15 : 1/0):(column(3) == 4.5 && strcol(4) eq '' ? $16 : 1/0) with yerrorlines lc rgb '#e7298a' pt 11 ps 1.8 dt 1 notitle, \
+  'fig5_study.csv' skip 1 using (strcol(1) eq 'alpha' && column(2) == 6 && strcol(3) eq '' ? $5 : 1/0):(strcol(1) eq 'alpha' && column(2) == 6 && strcol(3) eq '' ? $6 : 1/0):(strcol(1) eq 'alpha' && column(2) == 6 && strcol(3) eq '' ? $7 : 1/0) with yerrorbars lc rgb '#1b9e77' pt 12 ps 2.4 notitle, \
+  'fig5.csv' skip 1 using (column(3) == 6 && strcol(4) eq '' ? $6 : 1/0):(column(3) == 6 && strcol(4) eq '' ? $15 : 1/0):(column(3) == 6 && strcol(4) eq '' ? $16 : 1/0) with yerrorlines lc rgb '#1b9e77' pt 13 ps 1.8 dt 1 notitle, \
   1/0 notitle
   unset multiplot
   set key on

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
+#include <tuple>
 
 #include "contact/contact_law.hpp"
 #include "dynamics/force_pass.hpp"
@@ -115,4 +117,118 @@ TEST(ContactLaw, NewtonsThirdLawAndAngularMomentumBetweenClumps) {
                               s.bodies.position[1].cross(s.bodies.force[1]) + s.bodies.torque[1];
     EXPECT_LT(total_torque.norm(), 1e-12 * scale * 4.0) << "trial " << trial;
   }
+}
+
+namespace {
+
+/// An asymmetric trimer: spheres of radius 0.5, 0.4, 0.3 off the centre of mass, so levers
+/// and offsets are not along the normal.
+Shape trimer() {
+  const SphereList spheres = {{Vec3(-0.35, 0.05, 0.0), 0.5}, {Vec3(0.3, -0.1, 0.1), 0.4}, {Vec3(0.1, 0.35, -0.2), 0.3}};
+  return make_shape("trimer", spheres, 1.7, Vec3::Zero(), Mat3(Vec3(0.21, 0.34, 0.29).asDiagonal()), "trimer");
+}
+
+struct Reference {
+  std::vector<Vec3> force, torque;
+};
+
+/// Brute force over every sphere pair of every body pair with the scalar contact law
+/// (normal_force_magnitude, tangential_force), springs keyed by (body, body, sphere, sphere) and
+/// carried between calls as compute_forces carries them.
+Reference brute_force(const SystemState& s, const ContactParameters& p, double dt,
+                      std::map<std::tuple<int, int, int, int>, Vec3>& springs) {
+  const std::size_t n = s.bodies.size();
+  Reference r{std::vector<Vec3>(n, Vec3::Zero()), std::vector<Vec3>(n, Vec3::Zero())};
+  std::map<std::tuple<int, int, int, int>, Vec3> next;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const Shape& si = s.shapes[s.bodies.shape[i]];
+      const Shape& sj = s.shapes[s.bodies.shape[j]];
+      const Quat& qi = s.bodies.orientation[i];
+      const Quat& qj = s.bodies.orientation[j];
+      const Vec3 wi = angular_velocity_of(si, qi, s.bodies.angular_momentum[i]);
+      const Vec3 wj = angular_velocity_of(sj, qj, s.bodies.angular_momentum[j]);
+      const double m_eff = effective_mass(si.mass(), sj.mass());
+      for (std::size_t a = 0; a < si.spheres.size(); ++a)
+        for (std::size_t b = 0; b < sj.spheres.size(); ++b) {
+          const Vec3 oa = qi * si.spheres[a].centre, ob = qj * sj.spheres[b].centre;
+          const Vec3 d = s.bodies.position[i] - s.bodies.position[j] + oa - ob;
+          const double ra = si.spheres[a].radius, rb = sj.spheres[b].radius;
+          const double overlap = ra + rb - d.norm();
+          if (overlap <= 0.0) continue;
+          const Vec3 nrm = d.normalized();
+          Vec3 li, lj;
+          if (p.lever_arm == LeverArm::contact_point) {
+            li = oa - (ra - 0.5 * overlap) * nrm;
+            lj = li + (s.bodies.position[i] - s.bodies.position[j]);
+          } else {
+            li = oa - ra * nrm;
+            lj = ob + rb * nrm;
+          }
+          const Vec3 v = s.bodies.velocity[i] + wi.cross(li) - s.bodies.velocity[j] - wj.cross(lj);
+          const double vn = v.dot(nrm);
+          const double fn = normal_force_magnitude(p, overlap, m_eff, vn);
+          const auto key = std::make_tuple(int(i), int(j), int(a), int(b));
+          const Vec3 old = springs.count(key) ? springs[key] : Vec3::Zero();
+          const TangentialResult t = tangential_force(p, old, v - vn * nrm, nrm, m_eff, fn, dt);
+          next[key] = t.spring;
+          const Vec3 f = fn * nrm + t.force;
+          r.force[i] += f;
+          r.force[j] -= f;
+          r.torque[i] += li.cross(f);
+          r.torque[j] -= lj.cross(f);
+        }
+    }
+  springs = next;
+  return r;
+}
+
+}  // namespace
+
+TEST(ContactLaw, TheForcePassAgreesWithTheScalarLawOnManyContacts) {
+  // 23 isolated pairs of trimers (a count that leaves a short last block of lanes), random
+  // orientations, velocities and spins, centres 0.9-1.3 apart: one to several sphere contacts
+  // per pair. Three evaluations at the same positions (springs grow, then continue), at
+  // mu = 0.5 (mostly sticking) and mu = 0.02 (mostly sliding, springs reset), both lever arms.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const LeverArm lever : {LeverArm::contact_point, LeverArm::sphere_radius})
+    for (const double mu : {0.5, 0.02}) {
+      SystemState s = scenes::open_state({trimer()});
+      for (int k = 0; k < 23; ++k) {
+        const Vec3 base(6.0 * (k % 5) - 12.0, 6.0 * ((k / 5) % 5) - 12.0, 0.0);
+        Vec3 dir(u(rng), u(rng), u(rng));
+        dir.normalize();
+        const double gap = 0.9 + 0.2 * (u(rng) + 1.0);
+        for (int m = 0; m < 2; ++m) {
+          const Quat q = Quat(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized());
+          s.bodies.add(2 * k + m, 0, base + m * gap * dir, q, Vec3(u(rng), u(rng), u(rng)),
+                       0.3 * Vec3(u(rng), u(rng), u(rng)));
+        }
+      }
+      ContactParameters p;
+      p.mu = mu;
+      p.lever_arm = lever;
+      SphereFrames frames;
+      frames.layout(s);
+      frames.update(s);
+      ContactList list(0.1);
+      list.build(s, frames, -1);
+      WallContacts walls;
+      ForceScratch scratch;
+      std::map<std::tuple<int, int, int, int>, Vec3> springs;
+      for (int evaluation = 0; evaluation < 3; ++evaluation) {
+        const ContactTotals t = compute_forces(s, frames, list, walls, p, 1e-3, evaluation,
+                                               {.update_springs = true, .observe = true}, scratch);
+        const Reference ref = brute_force(s, p, 1e-3, springs);
+        EXPECT_EQ(t.sphere_contacts, static_cast<std::int64_t>(springs.size()));
+        EXPECT_GT(springs.size(), 23u);
+        double scale = 0.0;
+        for (const Vec3& f : ref.force) scale = std::max(scale, f.norm());
+        for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+          EXPECT_LT((s.bodies.force[b] - ref.force[b]).norm(), 1e-12 * scale) << "body " << b << " mu " << mu;
+          EXPECT_LT((s.bodies.torque[b] - ref.torque[b]).norm(), 1e-12 * scale) << "body " << b << " mu " << mu;
+        }
+      }
+    }
 }
