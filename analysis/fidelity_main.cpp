@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
           fmt::print(stderr,
                      "{}: no data: no shape of {} was packed at three or more fidelities, and no flow was run "
                      "at two fidelities or time steps\n",
-                     program, joined(folders));
+                     program, joined(folders, " + "));
           return exit_no_data;
         }
         for (const FlowChoice& c : flow_fidelity_rule(reduce_flow_fidelity(flows)))

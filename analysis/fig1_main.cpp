@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
             fmt::print(stderr,
                        "{}: no data: no packing in {}; {}/ holds panels b, c of another campaign and is left as it "
                        "is\n",
-                       program, joined(results_folders), out);
+                       program, joined(results_folders, " + "), out);
             return exit_no_data;
           }
         }

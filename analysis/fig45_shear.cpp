@@ -145,24 +145,16 @@ ShearResults read_shear_results(const std::string& folder, RateChoice rate) {
 }
 
 ShearResults read_shear_results(const std::vector<std::string>& folders, RateChoice rate) {
-  if (folders.size() == 1) return read_shear_results(folders.front(), rate);
-  std::vector<std::string> names;
-  for (const std::string& f : folders) names.push_back(read_campaign_index(f).name);
-  check_distinct_campaigns(folders, names);
-  ShearResults out;
-  for (const std::string& f : folders) {
-    ShearResults part = read_shear_results(f, rate);
-    out.folder += (out.folder.empty() ? "" : " + ") + part.folder;
-    out.name += (out.name.empty() ? "" : " + ") + part.name;
-    for (ShearCase& c : part.cases) {
-      c.id = merged_id(part.name, c.id, folders.size());
-      out.cases.push_back(std::move(c));
-    }
-    for (SkippedCase& c : part.unfinished)
-      out.unfinished.push_back({merged_id(part.name, c.id, folders.size()), c.reason});
-    out.other_cases += part.other_cases;
-  }
-  return out;
+  return read_merged<ShearResults>(
+      folders, [rate](const std::string& f) { return read_shear_results(f, rate); },
+      [](ShearResults& out, ShearResults& part, const std::string& prefix) {
+        for (ShearCase& c : part.cases) {
+          c.id = prefix + c.id;
+          out.cases.push_back(std::move(c));
+        }
+        for (SkippedCase& c : part.unfinished) out.unfinished.push_back({prefix + c.id, c.reason});
+        out.other_cases += part.other_cases;
+      });
 }
 
 std::string rule_name(Mu0Rule rule) { return rule == Mu0Rule::no_curvature ? "no_curvature" : "linear_intercept"; }
@@ -263,7 +255,7 @@ int shear_figure_main(int argc, char** argv, const std::string& figure, const st
     const ShearResults results = read_shear_results(results_folders, options.rate);
     if (results.cases.empty()) {
       fmt::print(stderr, "{}: no data: no finished shear case in {} ({} other finished, {} unfinished)\n", program,
-                 joined(results_folders), results.other_cases, results.unfinished.size());
+                 joined(results_folders, " + "), results.other_cases, results.unfinished.size());
       return exit_no_data;
     }
     for (const SkippedCase& s : results.unfinished) fmt::print("{}: skipped case {}: {}\n", program, s.id, s.reason);

@@ -10,12 +10,6 @@
 
 namespace superdem::analysis {
 
-std::string joined(const std::vector<std::string>& folders) {
-  std::string out;
-  for (const std::string& f : folders) out += (out.empty() ? "" : " + ") + f;
-  return out;
-}
-
 int figure_command(int argc, char** argv, const std::string& figure, const std::string& description,
                    const std::function<void(void*)>& add_options, const FigureBody& body) {
   const std::string program = "superdem-" + figure;
@@ -56,7 +50,7 @@ int figure_main(int argc, char** argv, const std::string& figure, const std::str
                             fmt::print("{}: skipped case {}: {}\n", program, s.id, s.reason);
                           if (results.packings.empty()) {
                             fmt::print(stderr, "{}: no data: no finished packing case in {}\n", program,
-                                       joined(results_folders));
+                                       joined(results_folders, " + "));
                             return exit_no_data;
                           }
                           write(results, out, plot);

@@ -25,9 +25,6 @@ int figure_main(int argc, char** argv, const std::string& figure, const std::str
 using FigureBody = std::function<int(const std::string& program, const std::vector<std::string>& results,
                                      const std::string& out, bool plot)>;
 
-/// The folders for a message: "a", or "a + b".
-std::string joined(const std::vector<std::string>& folders);
-
 /// The command of every figure binary: RESULTS, -o, --no-plot and `add_options`' own (it gets a
 /// CLI::App*), parsed; then `body`, with a superdem::Error as one line and exit 2 and any other
 /// exception as one line and exit 3. figure_main is this with the packing figures' body.

@@ -145,10 +145,6 @@ CampaignResults read_campaign_results(const std::string& folder) {
   return out;
 }
 
-std::string merged_id(const std::string& name, const std::string& id, std::size_t campaigns) {
-  return campaigns > 1 ? name + "/" + id : id;
-}
-
 void check_distinct_campaigns(const std::vector<std::string>& folders, const std::vector<std::string>& names) {
   if (folders.empty()) throw Error("RESULTS", "no results folder given");
   for (std::size_t a = 0; a < names.size(); ++a)
@@ -159,22 +155,15 @@ void check_distinct_campaigns(const std::vector<std::string>& folders, const std
 }
 
 CampaignResults read_campaign_results(const std::vector<std::string>& folders) {
-  if (folders.size() == 1) return read_campaign_results(folders.front());
-  std::vector<std::string> names;
-  for (const std::string& f : folders) names.push_back(read_campaign_index(f).name);
-  check_distinct_campaigns(folders, names);
-  CampaignResults out;
-  for (const std::string& f : folders) {
-    CampaignResults part = read_campaign_results(f);
-    out.folder += (out.folder.empty() ? "" : " + ") + part.folder;
-    out.name += (out.name.empty() ? "" : " + ") + part.name;
-    for (PackingCase& c : part.packings) {
-      c.id = merged_id(part.name, c.id, folders.size());
-      out.packings.push_back(std::move(c));
-    }
-    for (SkippedCase& c : part.skipped) out.skipped.push_back({merged_id(part.name, c.id, folders.size()), c.reason});
-  }
-  return out;
+  return read_merged<CampaignResults>(
+      folders, [](const std::string& f) { return read_campaign_results(f); },
+      [](CampaignResults& out, CampaignResults& part, const std::string& prefix) {
+        for (PackingCase& c : part.packings) {
+          c.id = prefix + c.id;
+          out.packings.push_back(std::move(c));
+        }
+        for (SkippedCase& c : part.skipped) out.skipped.push_back({prefix + c.id, c.reason});
+      });
 }
 
 CampaignIndex read_campaign_index(const std::string& folder) {

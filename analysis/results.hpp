@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "output.hpp"
+
 namespace superdem::analysis {
 
 /// One finished case with a packing result.
@@ -57,12 +59,32 @@ CampaignResults read_campaign_results(const std::string& folder);
 /// overload above. No folder, or the same campaign twice, is a superdem::Error.
 CampaignResults read_campaign_results(const std::vector<std::string>& folders);
 
-/// The id of a case of campaign `name` among `campaigns` campaigns read together (above).
-std::string merged_id(const std::string& name, const std::string& id, std::size_t campaigns);
-
-/// Throws a superdem::Error when `folders` is empty or names one campaign twice (by its index's
-/// name); `names` are the folders' campaign names in the same order.
+/// Throws a superdem::Error when `folders` is empty or names one campaign twice; `names` are
+/// the campaign names read from the folders, in the same order.
 void check_distinct_campaigns(const std::vector<std::string>& folders, const std::vector<std::string>& names);
+
+/// The merge behind the several-folder readers (read_campaign_results above,
+/// read_shear_results): `read(folder)` each folder, check that they are distinct campaigns,
+/// and join their `folder` and `name` by " + "; `append(out, part, prefix)` moves a part's
+/// cases into `out`, prefixing their ids with `prefix` (the campaign's name and a slash when
+/// there are two or more folders, else empty). One folder is `read` alone.
+template <class Results, class Read, class Append>
+Results read_merged(const std::vector<std::string>& folders, Read read, Append append) {
+  if (folders.size() == 1) return read(folders.front());
+  std::vector<Results> parts;
+  std::vector<std::string> names, paths;
+  for (const std::string& f : folders) {
+    parts.push_back(read(f));
+    names.push_back(parts.back().name);
+    paths.push_back(parts.back().folder);
+  }
+  check_distinct_campaigns(folders, names);
+  Results out;
+  out.folder = joined(paths, " + ");
+  out.name = joined(names, " + ");
+  for (Results& part : parts) append(out, part, part.name + "/");
+  return out;
+}
 
 /// One case as the campaign index lists it, whatever its protocol (for the flow figures, whose
 /// cases read_campaign_results skips): the id and parameters, checked as read_campaign_results

@@ -410,8 +410,9 @@ nlohmann::json ShearProtocol::result(const Engine& sim) const {
   wall["tau_upper"] = me_json(block_mean(blocks_of(s_t_up_, first, last, nb)));
   wall["p_lower"] = me_json(block_mean(blocks_of(s_p_lo_, first, last, nb)));
   wall["tau_lower"] = me_json(block_mean(blocks_of(s_t_lo_, first, last, nb)));
-  wall["mu_upper"] = me_json(block_mean(friction_blocks(s_t_up_, s_p_up_, first, last, nb)));
-  wall["mu_lower"] = me_json(block_mean(friction_blocks(s_t_lo_, s_p_lo_, first, last, nb)));
+  auto friction_json = [](const std::pair<double, double>& m) { return nlohmann::json{{"mean", m.first}, {"error", m.second}}; };
+  wall["mu_upper"] = friction_json(wall_friction(s_t_up_, s_p_up_, first, last, nb));
+  wall["mu_lower"] = friction_json(wall_friction(s_t_lo_, s_p_lo_, first, last, nb));
   wall["p_upper_kn_units"] = wall["p_upper"]["mean"].get<double>() / kn;
   wall["rule"] = "force of the grains on the frozen layer plus its flat wall, per area; tau is the y component "
                  "(upper: as exerted on the wall, lower: minus it, so both have the sign of sigma_xy); mu per block "

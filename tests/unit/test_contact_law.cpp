@@ -24,16 +24,26 @@ SystemState two_spheres(double mu) {
   return s;
 }
 
-ContactTotals one_evaluation(SystemState& s, const ContactParameters& p) {
+/// The force pass's inputs for a state that does not move: its sphere frames and a contact list
+/// (skin 0.1) built once, and the springs and scratch carried from one evaluation to the next.
+struct ForcePass {
   SphereFrames frames;
-  frames.layout(s);
-  frames.update(s);
-  ContactList list(0.1);
-  list.build(s, frames, -1);
+  ContactList list{0.1};
   WallContacts walls;
   ForceScratch scratch;
-  return compute_forces(s, frames, list, walls, p, 1e-4, 0, {.update_springs = true, .observe = true}, scratch);
-}
+
+  explicit ForcePass(const SystemState& s) {
+    frames.layout(s);
+    frames.update(s);
+    list.build(s, frames, -1);
+  }
+  ContactTotals evaluate(SystemState& s, const ContactParameters& p, double dt, std::int64_t evaluation) {
+    return compute_forces(s, frames, list, walls, p, dt, evaluation, {.update_springs = true, .observe = true},
+                          scratch);
+  }
+};
+
+ContactTotals one_evaluation(SystemState& s, const ContactParameters& p) { return ForcePass(s).evaluate(s, p, 1e-4, 0); }
 
 }  // namespace
 
@@ -209,17 +219,10 @@ TEST(ContactLaw, TheForcePassAgreesWithTheScalarLawOnManyContacts) {
       ContactParameters p;
       p.mu = mu;
       p.lever_arm = lever;
-      SphereFrames frames;
-      frames.layout(s);
-      frames.update(s);
-      ContactList list(0.1);
-      list.build(s, frames, -1);
-      WallContacts walls;
-      ForceScratch scratch;
+      ForcePass pass(s);
       std::map<std::tuple<int, int, int, int>, Vec3> springs;
       for (int evaluation = 0; evaluation < 3; ++evaluation) {
-        const ContactTotals t = compute_forces(s, frames, list, walls, p, 1e-3, evaluation,
-                                               {.update_springs = true, .observe = true}, scratch);
+        const ContactTotals t = pass.evaluate(s, p, 1e-3, evaluation);
         const Reference ref = brute_force(s, p, 1e-3, springs);
         EXPECT_EQ(t.sphere_contacts, static_cast<std::int64_t>(springs.size()));
         EXPECT_GT(springs.size(), 23u);
