@@ -34,7 +34,12 @@
 ///     box with a drag (creeps for 100 time units), the same with FIRE at a fixed box (166 and
 ///     133 time units against 36 and 97 here).
 ///  3. hold: within `tolerance` of the target, the box stays fixed with the drag *off* for
-///     `hold_time` (drag can make an unjammed packing look static); the state is done when P_c
+///     `hold_time` (drag can make an unjammed packing look static; 8 time units, about 800
+///     contact times of two unit spheres, because a quiet state can still be a saddle that an undamped packing
+///     leaves only after several time units: measured with tests/perf/packing_stability.cpp,
+///     a 2-unit hold passed 1 of 8 bidisperse frictionless packings that relaxed 4 units later,
+///     P -38%; with 8, none of 24 sphere packings relaxed in a further 10, for 11-23% more
+///     simulated time); the state is done when P_c
 ///     is still within the tolerance, the kinetic energy is below `kinetic_fraction` of the
 ///     elastic energy and the largest net force on a body below `force_fraction` of the mean
 ///     contact force and at least `backbone_fraction` of the bodies are not rattlers (the
@@ -67,7 +72,7 @@ struct PackingSettings {
   double drag_time = 0.1;          ///< viscous drag time while compressing and relaxing
   double relax_time = 2.0;         ///< longest relaxation of one probe, in time units
   double quiet_fraction = 1e-4;    ///< a probe is at rest when KE <= this x elastic energy
-  double hold_time = 2.0;          ///< the drag-off test, in time units
+  double hold_time = 8.0;          ///< the drag-off test, in time units
   double kinetic_fraction = 1e-3;  ///< KE / elastic energy at the end, at most
   double force_fraction = 1e-2;    ///< max |net force| / mean |contact normal force| at the end, at most
   /// non-rattler fraction of the bodies at the end, at least (the fidelity campaign's jammed
