@@ -45,9 +45,13 @@ TEST(PackingValidation, FrictionalSpheresAtMu03ReachAgnolinAndRouxWithAWeakDrag)
 // frictionless bidisperse spheres of this ratio jam at phi about 0.64 with an isostatic
 // backbone (O'Hern, Silbert, Liu & Nagel, PRE 68, 011306 (2003): phi_J 0.639-0.648 for
 // 1 : 1.4 in 3D). The mixture's counts and sizes are what the case asked for, and phi is from
-// both species' volumes. Measured: seeds 1-5 give phi 0.632, 0.641, 0.646, 0.631, 0.638 (spread
-// 0.006 at 100 bodies; 200 + 200 bodies give 0.641 and 0.640), so the mean of the first two
-// seeds is held to the reference's range widened by that spread, [0.630, 0.650].
+// both species' volumes. Measured with the 8-unit hold (tests/perf/packing_stability_2026-12-20.txt):
+// seeds 1-8 give phi 0.626-0.642, mean 0.635, standard deviation 0.005, so the mean of two seeds
+// scatters by 0.0034; 200 + 200 bodies gave 0.641 and 0.640 (a 2-unit hold), so 100 bodies sit
+// about 0.005 lower. The mean of the first two seeds is held to the reference's range, its low
+// end lowered by that finite-size shift, widened by three standard deviations of a two-seed mean
+// (0.010): [0.624, 0.658]. (The range widened by one seed deviation, used before, fails about
+// one seed pair in 14 by chance alone.)
 TEST(PackingValidation, BidisperseFrictionlessSpheresJamNearRandomClosePacking) {
   double phi_mean = 0.0;
   for (int seed : {1, 2}) {
@@ -74,6 +78,6 @@ TEST(PackingValidation, BidisperseFrictionlessSpheresJamNearRandomClosePacking) 
     phi_mean += 0.5 * phi;
     expect_packed_within(p, 0.62, 0.66, 5.9, 6.1);  // each seed: z isostatic, stable, phi sane
   }
-  EXPECT_GE(phi_mean, 0.630);
-  EXPECT_LE(phi_mean, 0.650);
+  EXPECT_GE(phi_mean, 0.624);
+  EXPECT_LE(phi_mean, 0.658);
 }
