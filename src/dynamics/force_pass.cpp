@@ -1,5 +1,6 @@
 #include "dynamics/force_pass.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "boundary/periodic.hpp"
@@ -29,6 +30,79 @@ struct PairGeometry {
   return normal_force * g.normal + t.force;
 }
 
+/// The contact law of contact_force on each lane of a LawBlock: the arithmetic of
+/// normal_force_magnitude and tangential_force written once per lane, branch-free (the Coulomb
+/// cap is a select), so that the compiler evaluates the lanes as one vector. The selects are
+/// exact: they pick one of two finite values.
+template <bool ContactPoint, bool Update>
+void law_block(LawBlock& b, const ContactParameters& p, double dt) {
+  const double kn = p.kn, kt = p.kt, gn = p.gamma_n, gt = p.gamma_t, mu = p.mu, inv_kt = 1.0 / p.kt;
+#pragma GCC ivdep
+  for (int l = 0; l < lanes; ++l) {
+    // Sphere centres' difference (i minus j), distance, normal from j to i, overlap.
+    const double dx = b.branch_x[l] + b.a_x[l] - b.b_x[l];
+    const double dy = b.branch_y[l] + b.a_y[l] - b.b_y[l];
+    const double dz = b.branch_z[l] + b.a_z[l] - b.b_z[l];
+    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double inv_r = 1.0 / r;
+    const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
+    const double overlap = b.a_r[l] + b.b_r[l] - r;
+    // Levers from each body's centre to where the force acts.
+    double lix, liy, liz, ljx, ljy, ljz;
+    if constexpr (ContactPoint) {
+      const double reach = b.a_r[l] - 0.5 * overlap;
+      lix = b.a_x[l] - reach * nx, liy = b.a_y[l] - reach * ny, liz = b.a_z[l] - reach * nz;
+      ljx = lix + b.branch_x[l], ljy = liy + b.branch_y[l], ljz = liz + b.branch_z[l];
+    } else {
+      lix = b.a_x[l] - b.a_r[l] * nx, liy = b.a_y[l] - b.a_r[l] * ny, liz = b.a_z[l] - b.a_r[l] * nz;
+      ljx = b.b_x[l] + b.b_r[l] * nx, ljy = b.b_y[l] + b.b_r[l] * ny, ljz = b.b_z[l] + b.b_r[l] * nz;
+    }
+    // Relative velocity at the contact: v_i + w_i x l_i - (v_j + image) - w_j x l_j.
+    const double wix = b.wi_x[l], wiy = b.wi_y[l], wiz = b.wi_z[l];
+    const double wjx = b.wj_x[l], wjy = b.wj_y[l], wjz = b.wj_z[l];
+    const double vx = b.v_x[l] + (wiy * liz - wiz * liy) - (wjy * ljz - wjz * ljy);
+    const double vy = b.v_y[l] + (wiz * lix - wix * liz) - (wjz * ljx - wjx * ljz);
+    const double vz = b.v_z[l] + (wix * liy - wiy * lix) - (wjx * ljy - wjy * ljx);
+    const double vn = vx * nx + vy * ny + vz * nz;
+    const double vtx = vx - vn * nx, vty = vy - vn * ny, vtz = vz - vn * nz;
+    const double m = b.m_eff[l];
+    const double fn = kn * overlap - m * gn * vn;
+    // Tangential spring (tangential_force).
+    double sx = b.s_x[l], sy = b.s_y[l], sz = b.s_z[l];
+    if constexpr (Update) {
+      sx += vtx * dt, sy += vty * dt, sz += vtz * dt;
+    }
+    const bool spring_nonzero = sx * sx + sy * sy + sz * sz != 0.0;
+    if constexpr (Update) {
+      const double sn = sx * nx + sy * ny + sz * nz;
+      sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
+    }
+    const double dmx = m * gt * vtx, dmy = m * gt * vty, dmz = m * gt * vtz;
+    double ftx = -(kt * sx + dmx), fty = -(kt * sy + dmy), ftz = -(kt * sz + dmz);
+    const double force_squared = ftx * ftx + fty * fty + ftz * ftz;
+    const double cap = mu * std::abs(fn);
+    const bool sliding = force_squared > cap * cap;
+    // On the sliding lanes force_squared > 0, so the ratio is finite there; elsewhere it is
+    // computed from 1 and not used.
+    const double ratio = cap / std::sqrt(sliding ? force_squared : 1.0);
+    const double scale = sliding ? (spring_nonzero ? ratio : 0.0) : 1.0;
+    const bool reset = sliding && spring_nonzero;
+    sx = reset ? ratio * (sx + dmx * inv_kt) - dmx * inv_kt : sx;
+    sy = reset ? ratio * (sy + dmy * inv_kt) - dmy * inv_kt : sy;
+    sz = reset ? ratio * (sz + dmz * inv_kt) - dmz * inv_kt : sz;
+    ftx *= scale, fty *= scale, ftz *= scale;
+    const double fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
+    b.f_x[l] = fx, b.f_y[l] = fy, b.f_z[l] = fz;
+    b.ti_x[l] = liy * fz - liz * fy, b.ti_y[l] = liz * fx - lix * fz, b.ti_z[l] = lix * fy - liy * fx;
+    b.tj_x[l] = ljy * fz - ljz * fy, b.tj_y[l] = ljz * fx - ljx * fz, b.tj_z[l] = ljx * fy - ljy * fx;
+    b.s_x[l] = sx, b.s_y[l] = sy, b.s_z[l] = sz;
+    b.n_x[l] = nx, b.n_y[l] = ny, b.n_z[l] = nz;
+    b.li_x[l] = lix, b.li_y[l] = liy, b.li_z[l] = liz;
+    b.overlap[l] = overlap;
+    b.normal_force[l] = fn;
+  }
+}
+
 }  // namespace
 
 ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, ContactList& list,
@@ -56,17 +130,24 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   branch.resize(n_pairs);
   image_velocity.resize(n_pairs);
   const PeriodicImages images(box);
+  // Only a sheared box moves an image relative to its body; elsewhere the jump is zero and is
+  // neither computed nor read.
+  const bool sheared = box.tilt_xy_rate != 0.0;
   for (std::size_t p = 0; p < n_pairs; ++p) {
     const BodyPair& bp = list.body_pairs[p];
     const Vec3 raw = bodies.position[bp.i] - bodies.position[bp.j];
     branch[p] = images.minimum_image(raw);
-    image_velocity[p] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
+    if (sheared) image_velocity[p] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
   }
 
   // Pass 1: which candidates touch (a tight loop over the whole list).
   const std::size_t n_candidates = list.sphere_a.size();
+  // (Branch-free: every candidate is written, and the count advances on a touch; whether a
+  // candidate touches is unpredictable in a sheared or dilute scene.)
   std::vector<std::int32_t>& touching = scratch.touching;
-  touching.clear();
+  touching.resize(n_candidates);
+  std::int32_t* hit = touching.data();
+  std::size_t n_hit = 0;
   const SphereOffset* offset = frames.offset.data();
   for (std::size_t c = 0; c < n_candidates; ++c) {
     const SphereOffset& a = offset[list.sphere_a[c]];
@@ -74,51 +155,75 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     const Vec3& d = branch[list.pair_of[c]];
     const double dx = d.x() + a.x - b.x, dy = d.y() + a.y - b.y, dz = d.z() + a.z - b.z;
     const double reach = a.radius + b.radius;
-    if (dx * dx + dy * dy + dz * dz < reach * reach) touching.push_back(static_cast<std::int32_t>(c));
+    hit[n_hit] = static_cast<std::int32_t>(c);
+    n_hit += dx * dx + dy * dy + dz * dz < reach * reach;
   }
+  touching.resize(n_hit);
 
-  // Pass 2: the contact law on the touching pairs, in list order.
+  // Pass 2: the contact law on the touching pairs, in list order, `lanes` at a time: gathered
+  // into a LawBlock, evaluated lane-wise (law_block: the same arithmetic for every lane, so a
+  // contact's force does not depend on its place in the list), then added to the bodies in list
+  // order. A short last block repeats its last contact and drops the copies.
+  const std::size_t n_touching = touching.size();
+  LawBlock& block = scratch.block;
   std::int32_t last_pair = -1;
-  for (std::int32_t c : touching) {
-    const std::int32_t p = list.pair_of[c];
-    const BodyPair& bp = list.body_pairs[p];
-    const SphereOffset& a = offset[list.sphere_a[c]];
-    const SphereOffset& b = offset[list.sphere_b[c]];
-    const Vec3 oa(a.x, a.y, a.z), ob(b.x, b.y, b.z);
-    const Vec3 dx = branch[p] + oa - ob;
-    const double r = dx.norm();
-    PairGeometry g;
-    g.normal = dx / r;
-    g.overlap = a.radius + b.radius - r;
+  for (std::size_t start = 0; start < n_touching; start += lanes) {
+    const int used = static_cast<int>(std::min<std::size_t>(lanes, n_touching - start));
+    for (int l = 0; l < lanes; ++l) {
+      const std::int32_t c = touching[start + static_cast<std::size_t>(std::min(l, used - 1))];
+      const std::int32_t p = list.pair_of[c];
+      const BodyPair& bp = list.body_pairs[p];
+      const SphereOffset& a = offset[list.sphere_a[c]];
+      const SphereOffset& b = offset[list.sphere_b[c]];
+      const Vec3& d = branch[p];
+      block.branch_x[l] = d.x(), block.branch_y[l] = d.y(), block.branch_z[l] = d.z();
+      block.a_x[l] = a.x, block.a_y[l] = a.y, block.a_z[l] = a.z, block.a_r[l] = a.radius;
+      block.b_x[l] = b.x, block.b_y[l] = b.y, block.b_z[l] = b.z, block.b_r[l] = b.radius;
+      const Vec3 v = sheared ? Vec3(bodies.velocity[bp.i] - (bodies.velocity[bp.j] + image_velocity[p]))
+                             : Vec3(bodies.velocity[bp.i] - bodies.velocity[bp.j]);
+      block.v_x[l] = v.x(), block.v_y[l] = v.y(), block.v_z[l] = v.z();
+      const Vec3& wi = frames.angular_velocity[bp.i];
+      const Vec3& wj = frames.angular_velocity[bp.j];
+      block.wi_x[l] = wi.x(), block.wi_y[l] = wi.y(), block.wi_z[l] = wi.z();
+      block.wj_x[l] = wj.x(), block.wj_y[l] = wj.y(), block.wj_z[l] = wj.z();
+      block.m_eff[l] = bp.m_eff;
+      if (l < used && list.last_touch[c] != evaluation - 1) list.spring[c].setZero();
+      if (l < used) list.last_touch[c] = evaluation;
+      const Vec3& xi = list.spring[c];
+      block.s_x[l] = xi.x(), block.s_y[l] = xi.y(), block.s_z[l] = xi.z();
+    }
     if (contact_point) {
-      g.lever_i = oa - (a.radius - 0.5 * g.overlap) * g.normal;
-      g.lever_j = g.lever_i + branch[p];
+      update ? law_block<true, true>(block, params, dt) : law_block<true, false>(block, params, dt);
     } else {
-      g.lever_i = oa - a.radius * g.normal;
-      g.lever_j = ob + b.radius * g.normal;
+      update ? law_block<false, true>(block, params, dt) : law_block<false, false>(block, params, dt);
     }
-    Vec3& spring = list.spring[c];
-    if (list.last_touch[c] != evaluation - 1) spring.setZero();
-    list.last_touch[c] = evaluation;
-    double normal_force;
-    const Vec3 f = contact_force(params, g, bodies.velocity[bp.i], frames.angular_velocity[bp.i],
-                                 bodies.velocity[bp.j], image_velocity[p], frames.angular_velocity[bp.j],
-                                 bp.m_eff, spring, dt, update, normal_force);
-    bodies.force[bp.i] += f;
-    bodies.force[bp.j] -= f;
-    bodies.torque[bp.i] += g.lever_i.cross(f);
-    bodies.torque[bp.j] -= g.lever_j.cross(f);
-    const bool counted = !owned || (*owned)[bp.i];
-    if (observe && counted) {
-      ++totals.sphere_contacts;
-      if (p != last_pair) ++totals.body_contacts;
-      totals.elastic_energy += 0.5 * params.kn * g.overlap * g.overlap + 0.5 * params.kt * spring.squaredNorm();
-      totals.virial += branch[p] * f.transpose();
+    for (int l = 0; l < used; ++l) {
+      const std::int32_t c = touching[start + static_cast<std::size_t>(l)];
+      const std::int32_t p = list.pair_of[c];
+      const BodyPair& bp = list.body_pairs[p];
+      const Vec3 f(block.f_x[l], block.f_y[l], block.f_z[l]);
+      bodies.force[bp.i] += f;
+      bodies.force[bp.j] -= f;
+      bodies.torque[bp.i] += Vec3(block.ti_x[l], block.ti_y[l], block.ti_z[l]);
+      bodies.torque[bp.j] -= Vec3(block.tj_x[l], block.tj_y[l], block.tj_z[l]);
+      Vec3& spring = list.spring[c];
+      spring = Vec3(block.s_x[l], block.s_y[l], block.s_z[l]);
+      const bool counted = !owned || (*owned)[bp.i];
+      if (observe && counted) {
+        ++totals.sphere_contacts;
+        if (p != last_pair) ++totals.body_contacts;
+        totals.elastic_energy +=
+            0.5 * params.kn * block.overlap[l] * block.overlap[l] + 0.5 * params.kt * spring.squaredNorm();
+        totals.virial += branch[p] * f.transpose();
+      }
+      if (options.records && counted)
+        options.records->push_back({bp.i, bp.j, frames.sphere_in_shape[list.sphere_a[c]],
+                                    frames.sphere_in_shape[list.sphere_b[c]],
+                                    Vec3(block.n_x[l], block.n_y[l], block.n_z[l]), block.overlap[l],
+                                    block.normal_force[l], f, branch[p],
+                                    Vec3(block.li_x[l], block.li_y[l], block.li_z[l])});
+      last_pair = p;
     }
-    if (options.records && counted)
-      options.records->push_back({bp.i, bp.j, frames.sphere_in_shape[list.sphere_a[c]], frames.sphere_in_shape[list.sphere_b[c]],
-                                  g.normal, g.overlap, normal_force, f, branch[p], g.lever_i});
-    last_pair = p;
   }
 
   // Walls: every contact sphere of a body whose bounding sphere reaches the plane.

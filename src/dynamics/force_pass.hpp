@@ -27,11 +27,36 @@ struct WallContacts {
   std::map<std::tuple<std::int64_t, std::int32_t, std::int32_t>, Entry> entries;
 };
 
+/// Contacts evaluated together by the force pass (one AVX-512 vector of doubles).
+inline constexpr int lanes = 8;
+
+/// One block of `lanes` touching sphere pairs, a structure of arrays: the contact law's inputs
+/// gathered from the bodies, spheres and springs, and its outputs (force_pass.cpp).
+struct alignas(64) LawBlock {
+  // In: minimum-image X_i - X_j; sphere a's offset from X_i and radius, b's from X_j; the
+  // relative centre-of-mass velocity v_i - (v_j + image velocity); both angular velocities;
+  // m_eff; the spring (zeroed when the pair did not touch at the previous evaluation).
+  alignas(64) double branch_x[lanes], branch_y[lanes], branch_z[lanes];
+  alignas(64) double a_x[lanes], a_y[lanes], a_z[lanes], a_r[lanes];
+  alignas(64) double b_x[lanes], b_y[lanes], b_z[lanes], b_r[lanes];
+  alignas(64) double v_x[lanes], v_y[lanes], v_z[lanes];
+  alignas(64) double wi_x[lanes], wi_y[lanes], wi_z[lanes], wj_x[lanes], wj_y[lanes], wj_z[lanes];
+  alignas(64) double m_eff[lanes];
+  alignas(64) double s_x[lanes], s_y[lanes], s_z[lanes];  // in and out: the spring
+  // Out: force on i, torques on i and (to subtract) on j, unit normal, lever of i, overlap,
+  // signed normal force.
+  alignas(64) double f_x[lanes], f_y[lanes], f_z[lanes];
+  alignas(64) double ti_x[lanes], ti_y[lanes], ti_z[lanes], tj_x[lanes], tj_y[lanes], tj_z[lanes];
+  alignas(64) double n_x[lanes], n_y[lanes], n_z[lanes], li_x[lanes], li_y[lanes], li_z[lanes];
+  alignas(64) double overlap[lanes], normal_force[lanes];
+};
+
 /// Buffers of the force pass, kept between steps so the hot loop allocates nothing.
 struct ForceScratch {
   std::vector<Vec3> branch;             ///< per body pair: minimum-image X_i - X_j
   std::vector<Vec3> image_velocity;     ///< per body pair: velocity of j's image (x only, sheared box)
   std::vector<std::int32_t> touching;   ///< candidates that touch now
+  LawBlock block;                       ///< the contact law's lanes
 };
 
 /// What the observer needs from a force evaluation (filled only when asked: it costs a little).

@@ -166,15 +166,21 @@ int main(int argc, char** argv) {
 
     // Replica of the kernel's first pass (the candidate test), to split scan from contact law.
     std::vector<std::int32_t> hits;
-    std::vector<Vec3> branch(list.body_pairs.size());
+    std::vector<Vec3> branch(list.body_pairs.size()), image_velocity(list.body_pairs.size());
+    volatile std::size_t scan_hits = 0;
     const double scan = time_per_call(
         repeats, steps, [] {},
         [&] {
           const PeriodicImages images(state.box);
-          for (std::size_t p = 0; p < list.body_pairs.size(); ++p)
-            branch[p] = images.minimum_image(state.bodies.position[list.body_pairs[p].i] -
-                                             state.bodies.position[list.body_pairs[p].j]);
-          hits.clear();
+          const bool sheared = state.box.tilt_xy_rate != 0.0;
+          for (std::size_t p = 0; p < list.body_pairs.size(); ++p) {
+            const Vec3 raw = state.bodies.position[list.body_pairs[p].i] - state.bodies.position[list.body_pairs[p].j];
+            branch[p] = images.minimum_image(raw);
+            if (sheared) image_velocity[p] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
+          }
+          hits.resize(list.sphere_a.size());
+          std::int32_t* hit = hits.data();
+          std::size_t n_hit = 0;
           const SphereOffset* offset = frames.offset.data();
           for (std::size_t c = 0; c < list.sphere_a.size(); ++c) {
             const SphereOffset& a = offset[list.sphere_a[c]];
@@ -182,8 +188,11 @@ int main(int argc, char** argv) {
             const Vec3& d = branch[list.pair_of[c]];
             const double dx = d.x() + a.x - b.x, dy = d.y() + a.y - b.y, dz = d.z() + a.z - b.z;
             const double reach = a.radius + b.radius;
-            if (dx * dx + dy * dy + dz * dz < reach * reach) hits.push_back(static_cast<std::int32_t>(c));
+            hit[n_hit] = static_cast<std::int32_t>(c);
+            n_hit += dx * dx + dy * dy + dz * dz < reach * reach;
           }
+          hits.resize(n_hit);
+          scan_hits = n_hit;
         });
 
     // The other parts of the step, each on a copy of the state.
