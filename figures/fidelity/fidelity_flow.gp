@@ -4,20 +4,20 @@
 set datafile separator ','
 $panel_a << EOD
 # x, mu~, standard error, CPU s per run
-9,0.5112511826,0.007206084375,26.16422717
-21,0.5241733311,0.01124286464,41.6902686
-37,0.5288116209,0.01426451035,56.3893422
-60,0.5226375907,0.0148439416,75.1809256
-84,0.5230780479,0.01033518602,89.09583783
-125,0.5273937385,0.01003929272,120.3737037
-229,0.5088818234,0.00842234049,210.6879617
+9,0.5250944443,0.007543894855,30.35597383
+21,0.5404161531,0.01213395035,45.6799764
+37,0.5466273083,0.01490551546,62.54016115
+60,0.5434379154,0.01599405071,75.744287
+84,0.5455459128,0.01257043052,82.95447567
+125,0.5506420222,0.01060353512,120.3379433
+229,0.5311613147,0.01102410262,218.4024747
 EOD
 $panel_b << EOD
 # x, mu~, standard error, CPU s per run
-0.005,0.5081670605,0.008518651889,139.5939762
-0.01,0.5272727758,0.02075844043,98.000128
-0.02,0.5226375907,0.0148439416,75.1809256
-0.04,0.5237750999,0.003423299598,59.20036
+0.005,0.5260540474,0.01117332163,150.3384315
+0.01,0.5450586839,0.02256337178,91.90561967
+0.02,0.5434379154,0.01599405071,75.744287
+0.04,0.5428187934,0.005086450348,56.63734475
 EOD
 set logscale x
 set logscale y2
@@ -41,14 +41,14 @@ fs = 8
   set xlabel 'spheres per clump (dt = 0.02 t_c)'
   set xrange [6:343.5]
   set offsets 0, 0, graph 0.1, graph 0.1
-  plot '+' using 1:(0.488251):(0.529512) with filledcurves lc rgb '#1b9e77' fs transparent solid 0.18 noborder notitle, \
+  plot '+' using 1:(0.504158):(0.558165) with filledcurves lc rgb '#1b9e77' fs transparent solid 0.18 noborder notitle, \
     $panel_a using 1:2:3 with yerrorlines lc rgb '#1b9e77' pt 13 ps 1.2 title 'μ̃', \
     $panel_a using 1:4 axes x1y2 with linespoints lc rgb '#666666' pt 6 dt 2 title 'CPU s per run'
   set label 1 '(b) s = 6, {/Symbol m} = 0.5, I = 0.013' at graph 0.04, graph 0.92
   set xlabel 'dt / t_c (60 spheres per clump)'
   set xrange [0.00333333:0.06]
   set offsets 0, 0, graph 0.1, graph 0.1
-  plot '+' using 1:(0.49113):(0.525204) with filledcurves lc rgb '#1b9e77' fs transparent solid 0.18 noborder notitle, \
+  plot '+' using 1:(0.503707):(0.548401) with filledcurves lc rgb '#1b9e77' fs transparent solid 0.18 noborder notitle, \
     $panel_b using 1:2:3 with yerrorlines lc rgb '#1b9e77' pt 13 ps 1.2 title 'μ̃', \
     $panel_b using 1:4 axes x1y2 with linespoints lc rgb '#666666' pt 6 dt 2 title 'CPU s per run'
   unset multiplot
