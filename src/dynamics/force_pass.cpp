@@ -143,9 +143,10 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   // Pass 1: which candidates touch (a tight loop over the whole list).
   const std::size_t n_candidates = list.sphere_a.size();
   // (Branch-free: every candidate is written, and the count advances on a touch; whether a
-  // candidate touches is unpredictable in a sheared or dilute scene.)
+  // candidate touches is unpredictable in a sheared or dilute scene. The buffer only grows, so
+  // no step zero-fills it.)
   std::vector<std::int32_t>& touching = scratch.touching;
-  touching.resize(n_candidates);
+  if (touching.size() < n_candidates) touching.resize(n_candidates);
   std::int32_t* hit = touching.data();
   std::size_t n_hit = 0;
   const SphereOffset* offset = frames.offset.data();
@@ -158,17 +159,15 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     hit[n_hit] = static_cast<std::int32_t>(c);
     n_hit += dx * dx + dy * dy + dz * dz < reach * reach;
   }
-  touching.resize(n_hit);
 
   // Pass 2: the contact law on the touching pairs, in list order, `lanes` at a time: gathered
   // into a LawBlock, evaluated lane-wise (law_block: the same arithmetic for every lane, so a
   // contact's force does not depend on its place in the list), then added to the bodies in list
   // order. A short last block repeats its last contact and drops the copies.
-  const std::size_t n_touching = touching.size();
   LawBlock& block = scratch.block;
   std::int32_t last_pair = -1;
-  for (std::size_t start = 0; start < n_touching; start += lanes) {
-    const int used = static_cast<int>(std::min<std::size_t>(lanes, n_touching - start));
+  for (std::size_t start = 0; start < n_hit; start += lanes) {
+    const int used = static_cast<int>(std::min<std::size_t>(lanes, n_hit - start));
     for (int l = 0; l < lanes; ++l) {
       const std::int32_t c = touching[start + static_cast<std::size_t>(std::min(l, used - 1))];
       const std::int32_t p = list.pair_of[c];
@@ -187,8 +186,10 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
       block.wi_x[l] = wi.x(), block.wi_y[l] = wi.y(), block.wi_z[l] = wi.z();
       block.wj_x[l] = wj.x(), block.wj_y[l] = wj.y(), block.wj_z[l] = wj.z();
       block.m_eff[l] = bp.m_eff;
-      if (l < used && list.last_touch[c] != evaluation - 1) list.spring[c].setZero();
-      if (l < used) list.last_touch[c] = evaluation;
+      if (l < used) {  // (the copies padding a short last block leave the springs alone)
+        if (list.last_touch[c] != evaluation - 1) list.spring[c].setZero();
+        list.last_touch[c] = evaluation;
+      }
       const Vec3& xi = list.spring[c];
       block.s_x[l] = xi.x(), block.s_y[l] = xi.y(), block.s_z[l] = xi.z();
     }

@@ -55,7 +55,7 @@ struct alignas(64) LawBlock {
 struct ForceScratch {
   std::vector<Vec3> branch;             ///< per body pair: minimum-image X_i - X_j
   std::vector<Vec3> image_velocity;     ///< per body pair: velocity of j's image (x only, sheared box)
-  std::vector<std::int32_t> touching;   ///< candidates that touch now
+  std::vector<std::int32_t> touching;   ///< candidates that touch now (a prefix; the buffer only grows)
   LawBlock block;                       ///< the contact law's lanes
 };
 

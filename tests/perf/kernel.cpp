@@ -178,7 +178,7 @@ int main(int argc, char** argv) {
             branch[p] = images.minimum_image(raw);
             if (sheared) image_velocity[p] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
           }
-          hits.resize(list.sphere_a.size());
+          if (hits.size() < list.sphere_a.size()) hits.resize(list.sphere_a.size());
           std::int32_t* hit = hits.data();
           std::size_t n_hit = 0;
           const SphereOffset* offset = frames.offset.data();
@@ -191,7 +191,6 @@ int main(int argc, char** argv) {
             hit[n_hit] = static_cast<std::int32_t>(c);
             n_hit += dx * dx + dy * dy + dz * dz < reach * reach;
           }
-          hits.resize(n_hit);
           scan_hits = n_hit;
         });
 
