@@ -17,10 +17,6 @@ namespace {
 const char* names[] = {"fill", "shear", "average", "done"};
 constexpr int per_bin = 15;  // count, sum m, sum m v (3), sum m v v (9), sum volume
 
-struct MeanError {
-  double mean = 0.0, error = 0.0;
-};
-
 /// Mean of the block means and its standard error.
 MeanError block_mean(const std::vector<double>& values) {
   MeanError r;
@@ -72,10 +68,9 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 
 }  // namespace
 
-std::pair<double, double> wall_friction(const std::vector<double>& tau, const std::vector<double>& p,
-                                        std::size_t first, std::size_t last, std::size_t blocks) {
-  const MeanError m = block_mean(friction_blocks(tau, p, first, last, blocks));
-  return {m.mean, m.error};
+MeanError wall_friction(const std::vector<double>& tau, const std::vector<double>& p, std::size_t first,
+                        std::size_t last, std::size_t blocks) {
+  return block_mean(friction_blocks(tau, p, first, last, blocks));
 }
 
 std::string ShearProtocol::phase_name() const { return names[static_cast<int>(phase_)]; }
@@ -410,9 +405,8 @@ nlohmann::json ShearProtocol::result(const Engine& sim) const {
   wall["tau_upper"] = me_json(block_mean(blocks_of(s_t_up_, first, last, nb)));
   wall["p_lower"] = me_json(block_mean(blocks_of(s_p_lo_, first, last, nb)));
   wall["tau_lower"] = me_json(block_mean(blocks_of(s_t_lo_, first, last, nb)));
-  auto friction_json = [](const std::pair<double, double>& m) { return nlohmann::json{{"mean", m.first}, {"error", m.second}}; };
-  wall["mu_upper"] = friction_json(wall_friction(s_t_up_, s_p_up_, first, last, nb));
-  wall["mu_lower"] = friction_json(wall_friction(s_t_lo_, s_p_lo_, first, last, nb));
+  wall["mu_upper"] = me_json(wall_friction(s_t_up_, s_p_up_, first, last, nb));
+  wall["mu_lower"] = me_json(wall_friction(s_t_lo_, s_p_lo_, first, last, nb));
   wall["p_upper_kn_units"] = wall["p_upper"]["mean"].get<double>() / kn;
   wall["rule"] = "force of the grains on the frozen layer plus its flat wall, per area; tau is the y component "
                  "(upper: as exerted on the wall, lower: minus it, so both have the sign of sigma_xy); mu per block "

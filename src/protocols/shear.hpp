@@ -187,11 +187,16 @@ class ShearProtocol {
   std::vector<std::vector<double>> bulk_;     ///< [block]: 9 contact virial / V sums, sample count, slab volume sum
 };
 
+/// A block average: the mean of the block means and its standard error.
+struct MeanError {
+  double mean = 0.0, error = 0.0;
+};
+
 /// mu~ of a wall from its samples [first, last) cut into `blocks` equal runs: per block
-/// |mean tau| / mean P, then the mean of the blocks and its standard error (as {mean, error}).
-/// Empty blocks (fewer samples than blocks) give {0, 0}.
-std::pair<double, double> wall_friction(const std::vector<double>& tau, const std::vector<double>& p,
-                                        std::size_t first, std::size_t last, std::size_t blocks);
+/// |mean tau| / mean P, then the mean of the blocks and its standard error. Empty blocks (fewer
+/// samples than blocks) give {0, 0}.
+MeanError wall_friction(const std::vector<double>& tau, const std::vector<double>& p, std::size_t first,
+                        std::size_t last, std::size_t blocks);
 
 ShearSettings read_shear_settings(const nlohmann::json& object, const std::string& path);
 nlohmann::json shear_settings_json(const ShearSettings& s);

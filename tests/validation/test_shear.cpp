@@ -141,24 +141,22 @@ TEST(Shear, WallFrictionIsTheRatioOfTheMeanStressesOfEachBlock) {
   // estimator before 2026-12-19), the ratio of the means 3 / 2. Four blocks of six samples.
   std::vector<double> tau(24, -3.0), p(24);
   for (std::size_t k = 0; k < p.size(); ++k) p[k] = k % 2 == 0 ? 1.0 : 3.0;
-  auto [mu, err] = wall_friction(tau, p, 0, 24, 4);
-  EXPECT_DOUBLE_EQ(mu, 1.5);
-  EXPECT_DOUBLE_EQ(err, 0.0);
+  const MeanError alternating = wall_friction(tau, p, 0, 24, 4);
+  EXPECT_DOUBLE_EQ(alternating.mean, 1.5);
+  EXPECT_DOUBLE_EQ(alternating.error, 0.0);
   // Blocks of different ratios: block b has tau = b + 1, P = 2 (mu 0.5, 1, 1.5, 2; mean 1.25,
   // standard error sqrt(var / n) = sqrt((0.5625 + 0.0625) * 2 / 3 / 4)).
   for (std::size_t k = 0; k < tau.size(); ++k) {
     tau[k] = static_cast<double>(k / 6 + 1);
     p[k] = 2.0;
   }
-  std::tie(mu, err) = wall_friction(tau, p, 0, 24, 4);
-  EXPECT_DOUBLE_EQ(mu, 1.25);
-  EXPECT_NEAR(err, std::sqrt((0.5625 + 0.0625) * 2.0 / 3.0 / 4.0), 1e-15);
+  const MeanError blocks = wall_friction(tau, p, 0, 24, 4);
+  EXPECT_DOUBLE_EQ(blocks.mean, 1.25);
+  EXPECT_NEAR(blocks.error, std::sqrt((0.5625 + 0.0625) * 2.0 / 3.0 / 4.0), 1e-15);
   // Only the samples [first, last) count: the first six (block 0) dropped, three blocks of six.
-  std::tie(mu, err) = wall_friction(tau, p, 6, 24, 3);
-  EXPECT_DOUBLE_EQ(mu, 1.5);
+  EXPECT_DOUBLE_EQ(wall_friction(tau, p, 6, 24, 3).mean, 1.5);
   // Fewer samples than blocks: nothing to average.
-  std::tie(mu, err) = wall_friction(tau, p, 0, 3, 4);
-  EXPECT_EQ(mu, 0.0);
+  EXPECT_EQ(wall_friction(tau, p, 0, 3, 4).mean, 0.0);
 }
 
 TEST(Shear, ProtocolStateRoundTripsBitForBit) {
