@@ -35,12 +35,12 @@
 ///     133 time units against 36 and 97 here).
 ///  3. hold: within `tolerance` of the target, the box stays fixed with the drag *off* for
 ///     `hold_time` (drag can make an unjammed packing look static; 8 time units, about 800
-///     contact times of two unit spheres, because a quiet state can still be a saddle that an undamped packing
-///     leaves only after several time units: measured with tests/perf/packing_stability.cpp,
-///     a 2-unit hold passed 1 of 8 bidisperse frictionless packings that relaxed 4 units later,
-///     P -38%; with 8, none of 24 sphere packings relaxed in a further 10, for 11-23% more
-///     simulated time); the state is done when P_c
-///     is still within the tolerance, the kinetic energy is below `kinetic_fraction` of the
+///     contact times of two unit spheres, because a quiet state can still be a saddle that an
+///     undamped packing leaves only after several time units: measured with
+///     tests/perf/packing_stability.cpp, a 2-unit hold passed 1 of 8 bidisperse frictionless
+///     packings that relaxed 4 units later, P -38%; with 8, none of 24 sphere packings relaxed
+///     in a further 10, for 11-23% more simulated time); the state is done when P_c is still
+///     within the tolerance, the kinetic energy is below `kinetic_fraction` of the
 ///     elastic energy and the largest net force on a body below `force_fraction` of the mean
 ///     contact force and at least `backbone_fraction` of the bodies are not rattlers (the
 ///     result's rattler rule); otherwise the search goes on from the pressure it found. The

@@ -14,12 +14,11 @@
 // reduced campaign's 125-sphere clump, mu 0), s6_mu1. --root is the project's root (clumps).
 #include <fmt/format.h>
 
-#include <chrono>
+#include <CLI/CLI.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -32,14 +31,6 @@
 using namespace superdem;
 
 namespace {
-
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) items.push_back(item);
-  return items;
-}
 
 nlohmann::json scene_case(const std::string& scene, const std::string& root, int seed, double hold) {
   nlohmann::json c = {{"box", {{"packing_fraction", 0.15}}},
@@ -99,28 +90,24 @@ Outcome audit(const nlohmann::json& j, double run_on) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"How many finished packings relax when run on with the drag off, against the hold time"};
+  int seeds = 8;
+  std::vector<double> holds = {2.0, 8.0};
+  double run_on = 10.0;
+  std::vector<std::string> scenes = {"spheres", "bidisperse", "spheres_mu1"};
+  std::string root = ".";
+  app.add_option("--seeds", seeds, "seeds 1..N per scene and hold")->check(CLI::Range(1, 1000));
+  app.add_option("--holds", holds, "hold times to compare")->delimiter(',')->check(CLI::PositiveNumber);
+  app.add_option("--run-on", run_on, "drag-off run-on after each packing, time units")->check(CLI::PositiveNumber);
+  app.add_option("--scenes", scenes, "spheres, bidisperse, spheres_mu1, s6, s6_mu1")->delimiter(',');
+  app.add_option("--root", root, "the project's root (for clumps/)");
   try {
-    int seeds = 8;
-    std::vector<double> holds = {2.0, 8.0};
-    double run_on = 10.0;
-    std::vector<std::string> scenes = {"spheres", "bidisperse", "spheres_mu1"};
-    std::string root = ".";
-    for (int a = 1; a < argc; ++a) {
-      const std::string arg = argv[a];
-      const auto value = [&]() -> std::string {
-        if (a + 1 >= argc) throw Error(arg, "needs a value");
-        return argv[++a];
-      };
-      if (arg == "--seeds") seeds = std::stoi(value());
-      else if (arg == "--holds") {
-        holds.clear();
-        for (const std::string& h : split(value())) holds.push_back(std::stod(h));
-      } else if (arg == "--run-on") run_on = std::stod(value());
-      else if (arg == "--scenes") scenes = split(value());
-      else if (arg == "--root") root = value();
-      else throw Error(arg, "unknown option (--seeds, --holds, --run-on, --scenes, --root)");
-    }
-    if (seeds < 1 || holds.empty() || run_on <= 0.0) throw Error("options", "need seeds >= 1, holds, run-on > 0");
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (const std::string& scene : scenes) scene_case(scene, root, 1, holds.front());  // bad names before any work
     std::printf("# packing stability audit: %d seeds, run on %g time units without drag; relaxed = |dz| > 0.05 or "
                 "|dP/P| > 0.05 at any of 20 times\n", seeds, run_on);
     std::printf("%-12s %5s %4s %8s %7s %10s %8s %7s %8s %8s %10s\n", "scene", "hold", "seed", "phi", "z", "P", "t",
