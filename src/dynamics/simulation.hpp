@@ -74,6 +74,10 @@ class Engine {
   virtual double max_over_ranks(double local) const = 0;
   virtual std::int64_t list_builds() const = 0;       ///< this rank's
   virtual std::size_t candidate_pairs() const = 0;    ///< this rank's
+  /// One draw of the state's random stream (seeded by the case, checkpointed with the state):
+  /// collective, every rank draws the same value, so protocols that randomise stay bit for bit
+  /// restartable.
+  virtual std::uint64_t draw_random() = 0;
 };
 
 /// Collective: the kinetic energy of every body (owned bodies per rank, added in rank order;
@@ -129,6 +133,7 @@ class Simulation : public Engine {
   SystemState snapshot() const override;
   std::int64_t list_builds() const override { return list_.builds(); }
   std::size_t candidate_pairs() const override { return list_.sphere_a.size(); }
+  std::uint64_t draw_random() override { return state_.rng(); }
   const ContactList& contact_list() const { return list_; }
   const SphereFrames& frames() const { return frames_; }
 

@@ -105,6 +105,7 @@ class DistributedSimulation : public Engine {
   std::size_t ghost_count() const { return state_.bodies.size() - owned_; }
   std::size_t candidate_pairs() const override { return list_.sphere_a.size(); }  ///< this rank's list
   std::int64_t list_builds() const override { return list_.builds(); }
+  std::uint64_t draw_random() override { return state_.rng(); }  ///< every rank holds the same stream
   const Decomposition& decomposition() const { return decomposition_; }
   const std::vector<int>& neighbours() const { return neighbours_; }
   double ghost_width() const { return ghost_width_; }

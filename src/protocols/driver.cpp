@@ -47,6 +47,7 @@ class PackingDriver final : public ProtocolDriver<PackingProtocol> {
     nlohmann::json j = measure_packing(sim);
     j["protocol"] = {{"settings", packing_settings_json(protocol_.settings())},
                      {"probes", protocol_.probes()},
+                     {"column_verdicts", protocol_.column_verdicts()},
                      {"audit", protocol_.audit_json()}};
     return j;
   }

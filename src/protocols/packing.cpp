@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <numbers>
 #include <utility>
 #include <fmt/format.h>
 
@@ -74,6 +76,44 @@ double stress_isotropy(const Mat3& virial) {
   const Eigen::SelfAdjointEigenSolver<Mat3> principal(0.5 * (virial + virial.transpose()), Eigen::EigenvaluesOnly);
   const double mean = principal.eigenvalues().sum() / 3.0;
   return mean > 0.0 ? principal.eigenvalues().minCoeff() / mean : 0.0;
+}
+
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t& x) {
+  std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+/// In (0, 1]: the top 53 bits, plus one.
+double unit_interval(std::uint64_t& x) { return (static_cast<double>(splitmix64(x) >> 11) + 1.0) * 0x1.0p-53; }
+
+}  // namespace
+
+void shake_bodies(Engine& sim, double speed) {
+  const std::uint64_t draw = sim.draw_random();
+  Bodies& b = sim.mutable_local_bodies();
+  const std::vector<Shape>& shapes = sim.shapes();
+  std::vector<double> momentum(4, 0.0);  // sum m v, sum m
+  for (std::size_t k = 0; k < sim.owned_count(); ++k) {
+    std::uint64_t x = draw ^ (static_cast<std::uint64_t>(b.id[k]) * 0xd1b54a32d192ed03ULL);
+    double normal[4];
+    for (int pair = 0; pair < 2; ++pair) {  // Box-Muller
+      const double radius = std::sqrt(-2.0 * std::log(unit_interval(x)));
+      const double angle = 2.0 * std::numbers::pi * unit_interval(x);
+      normal[2 * pair] = radius * std::cos(angle);
+      normal[2 * pair + 1] = radius * std::sin(angle);
+    }
+    b.velocity[k] = speed * Vec3(normal[0], normal[1], normal[2]);
+    const double m = shapes[b.shape[k]].mass();
+    for (int a = 0; a < 3; ++a) momentum[a] += m * b.velocity[k](a);
+    momentum[3] += m;
+  }
+  momentum = sim.sum_over_ranks(momentum);
+  const Vec3 mean = Vec3(momentum[0], momentum[1], momentum[2]) / momentum[3];
+  for (std::size_t k = 0; k < sim.owned_count(); ++k) b.velocity[k] -= mean;
 }
 
 void PackingProtocol::probe(const Engine& sim) {
@@ -163,7 +203,13 @@ bool PackingProtocol::advance(Engine& sim) {
         if (judge(sim)) {
           phase_ = PackingPhase::done;
         } else {
+          const bool column = column_;  // probe() consumes the verdict
           probe(sim);
+          if (column) {
+            ++columns_;
+            if (settings_.column_shake > 0.0)
+              shake_bodies(sim, settings_.column_shake * std::sqrt(target * sim.settings().contact.kn));
+          }
           start(PackingPhase::compress, sim);
         }
       }
@@ -229,6 +275,7 @@ nlohmann::json PackingProtocol::state_json() const {
                       {"probing", probing_},
                       {"jammed", jammed_},
                       {"probes", probes_},
+                      {"column_verdicts", columns_},
                       {"under_target", under_target_},
                       {"audit", audit_}};
   j["target_log_length"] = target_log_length_ ? nlohmann::json(*target_log_length_) : nlohmann::json(nullptr);
@@ -249,6 +296,8 @@ void PackingProtocol::restore(const nlohmann::json& state) {
     probing_ = state.at("probing").get<bool>();
     jammed_ = state.at("jammed").get<bool>();
     probes_ = state.at("probes").get<std::int64_t>();
+    // Checkpoints written before the count existed (2026-12-20) resume with none counted.
+    columns_ = state.value("column_verdicts", std::int64_t{0});
     under_target_ = state.at("under_target").get<std::int64_t>();
     audit_ = state.at("audit");
     const nlohmann::json& target = state.at("target_log_length");
@@ -278,6 +327,7 @@ PackingSettings read_packing_settings(const nlohmann::json& object, const std::s
   s.kinetic_fraction = r.number_or("kinetic_fraction", s.kinetic_fraction, 0.0, 1e9);
   s.force_fraction = r.number_or("force_fraction", s.force_fraction, 0.0, 1e9);
   s.backbone_fraction = r.number_or("backbone_fraction", s.backbone_fraction, 0.0, 1.0);
+  s.column_shake = r.number_or("column_shake", s.column_shake, 0.0, 1e3);
   s.measure_every = r.integer_or("measure_every", s.measure_every, 1, 1'000'000);
   s.max_time = r.number_or("max_time", s.max_time, 0.0, 1e12);
   r.finish();
@@ -299,6 +349,7 @@ nlohmann::json packing_settings_json(const PackingSettings& s) {
           {"kinetic_fraction", s.kinetic_fraction},
           {"force_fraction", s.force_fraction},
           {"backbone_fraction", s.backbone_fraction},
+          {"column_shake", s.column_shake},
           {"measure_every", s.measure_every},
           {"max_time", s.max_time}};
 }

@@ -48,8 +48,13 @@
 ///     one column of bodies along one axis, touching its own periodic image, with every body a
 ///     rattler (measured: 100 frictionless 229-sphere s = 6 clumps, 14 body contacts, z = 0
 ///     without rattlers, sigma_yy / sigma_xx = 6e-5). Such a state is not jammed: the probe
-///     after that hold opens the box by one stage, so that the column comes apart, and the
-///     search starts again. (A test on the stress's isotropy, tried first, rejected jammed
+///     after that hold opens the box by one stage and shakes the bodies (shake_bodies: random
+///     velocities from the case's checkpointed random stream, each component of standard
+///     deviation `column_shake` x sqrt(P_target / rho), a gas whose kinetic pressure is of the
+///     order of the target's), and the search starts again. Opening alone is not enough: the
+///     rattlers are at rest where the column left them, so the next compression builds the
+///     same column again (measured: a 100-body s = 6, mu = 0.001 packing looped on it for more
+///     than 400 holds, t = 4300). (A test on the stress's isotropy, tried first, rejected jammed
 ///     packings too: a partly ordered 125-sphere s = 6 packing with z = 7.2 has principal
 ///     stresses 0.52 : 1.82 : 3.56.)
 #include <cstdint>
@@ -78,6 +83,9 @@ struct PackingSettings {
   /// non-rattler fraction of the bodies at the end, at least (the fidelity campaign's jammed
   /// packings: 0.65 to 1, the frictional ones lowest; the column: 0)
   double backbone_fraction = 0.5;
+  /// velocity of the shake after a column verdict, per component, in sqrt(P_target / rho)
+  /// (0: open the box without shaking)
+  double column_shake = 1.0;
   std::int64_t measure_every = 20; ///< steps between measurements
   double max_time = 1e4;           ///< give up (an error) after this simulated time
 };
@@ -87,6 +95,12 @@ enum class PackingPhase { compress, relax, hold, done };
 /// The smallest principal value of a contact virial (symmetrised) over its mean: 1 isotropic,
 /// 0 for stress along one axis only; 0 when the mean is not positive.
 double stress_isotropy(const Mat3& virial);
+
+/// Collective: gives every body a random velocity, each component normal with standard
+/// deviation `speed`, less the mass-weighted mean (no net momentum); angular momenta are left
+/// as they are. The velocities come from one draw of the engine's random stream hashed with
+/// each body's id, so they do not depend on how the bodies are spread over ranks.
+void shake_bodies(Engine& sim, double speed);
 
 class PackingProtocol {
  public:
@@ -100,6 +114,7 @@ class PackingProtocol {
   bool done() const { return phase_ == PackingPhase::done; }
   double contact_pressure() const { return pressure_; }  ///< last measured, in kn/a
   std::int64_t probes() const { return probes_; }
+  std::int64_t column_verdicts() const { return columns_; }  ///< holds that found a column
   bool jammed() const { return jammed_; }
   const PackingSettings& settings() const { return settings_; }
   /// A rough progress figure in [0, 1] for progress lines: log P_c on the way to the target.
@@ -127,6 +142,7 @@ class PackingProtocol {
   std::optional<double> target_log_length_;  ///< ln L the stage moves to (jammed packings)
   std::optional<std::pair<double, double>> previous_;  ///< (ln L, P_c) of the previous jammed probe
   std::int64_t probes_ = 0;
+  std::int64_t columns_ = 0;               ///< holds that failed on the backbone
   std::int64_t under_target_ = 0;          ///< consecutive jammed probes below the target
   nlohmann::json audit_ = nlohmann::json::object();
 };
