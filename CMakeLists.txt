@@ -28,20 +28,24 @@ set(HDF5_PREFER_PARALLEL TRUE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(MPI REQUIRED COMPONENTS C)
 
-execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} describe --always --dirty --tags
-                OUTPUT_VARIABLE SUPERDEM_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SUPERDEM_GIT)
-  set(SUPERDEM_GIT "unknown")
-endif()
+# The code version is written at every build (not at configure time, which left results
+# naming an old commit): cmake/version.cmake rewrites generated/version.cpp only when
+# `git describe` changes.
+set(SUPERDEM_VERSION_CPP ${CMAKE_BINARY_DIR}/generated/version.cpp)
+add_custom_target(superdem_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${SUPERDEM_VERSION_CPP}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${SUPERDEM_VERSION_CPP}
+  COMMENT "code version from git describe")
 
 # The library: everything under src/ but the command's main().
 file(GLOB_RECURSE SUPERDEM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 list(FILTER SUPERDEM_LIB_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
-add_library(superdem_lib STATIC ${SUPERDEM_LIB_SOURCES})
+add_library(superdem_lib STATIC ${SUPERDEM_LIB_SOURCES} ${SUPERDEM_VERSION_CPP})
+add_dependencies(superdem_lib superdem_version)
 target_include_directories(superdem_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(superdem_lib PUBLIC -Wall -Wextra ${SUPERDEM_OPT_FLAGS})
 target_compile_definitions(superdem_lib PUBLIC
-  SUPERDEM_VERSION="${PROJECT_VERSION}+${SUPERDEM_GIT}"
   SUPERDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(superdem_lib SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(superdem_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json

@@ -12,6 +12,7 @@
 #include "io/error.hpp"
 #include "io/json_reader.hpp"
 #include "io/shape_file.hpp"
+#include "version/version.hpp"
 
 namespace superdem {
 
@@ -569,7 +570,7 @@ json campaign_index(const Campaign& campaign) {
           {"tier", tier_name(campaign.tier)},
           {"description", campaign.description},
           {"file", fs::absolute(campaign.file).lexically_normal().string()},
-          {"code_version", SUPERDEM_VERSION},
+          {"code_version", code_version()},
           {"cases", cases}};
 }
 

@@ -23,6 +23,7 @@
 #include "campaign/runner.hpp"
 #include "io/error.hpp"
 #include "io/run_folder.hpp"
+#include "version/version.hpp"
 
 namespace superdem {
 
@@ -298,7 +299,7 @@ std::string slurm_job_script(const SlurmJobSpec& spec) {
       "# case finished. Any other exit fails the job: 4, the protocol needs more steps than the\n"
       "# case allows (raise \"steps\" and submit again); 2, bad input; 3, internal error; 75\n"
       "# after {} restarts.\n\n",
-      SUPERDEM_VERSION, spec.case_id, spec.campaign, o.signal_seconds,
+      code_version(), spec.case_id, spec.campaign, o.signal_seconds,
       mpi ? "to the tasks of the srun step" : "to this shell, which forwards it to the run", o.max_requeues);
   s += fmt::format("folder={}\n", sh_quote(folder));
   s += "restart=${SLURM_RESTART_COUNT:-0}\n";

@@ -19,6 +19,7 @@
 #include "io/body_states.hpp"
 #include "io/error.hpp"
 #include "io/shape_file.hpp"
+#include "version/version.hpp"
 
 namespace superdem {
 
@@ -211,7 +212,7 @@ int bench_command(int argc, char** argv) {
   const bool lammps = !no_lammps && have_lammps();
   const std::filesystem::path work = std::filesystem::temp_directory_path() / fmt::format("superdem-bench-{}", getpid());
   if (lammps) std::filesystem::create_directories(work);
-  fmt::print("# superdem {} bench: mu 0.5, dt 1e-4, skin {} (LAMMPS {}), medians of {}{}\n", SUPERDEM_VERSION, skin,
+  fmt::print("# superdem {} bench: mu 0.5, dt 1e-4, skin {} (LAMMPS {}), medians of {}{}\n", code_version(), skin,
              lammps_skin, repeats, lammps ? "" : " (LAMMPS not run)");
   fmt::print("{:<15} {:>7} {:>7} {:>11} {:>13} {:>12} {:>11} {:>9} {:>9} {:>11} {:>11} {:>10} {:>6}\n", "scene", "bodies", "steps",
              "steps/s", "sphere-st/s", "body-st/s", "LAMMPS st/s", "ratio", "L 2rk", "contacts", "KE end/start", "candidates", "builds");

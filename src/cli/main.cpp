@@ -9,12 +9,13 @@
 
 #include "cli/commands.hpp"
 #include "io/error.hpp"
+#include "version/version.hpp"
 
 namespace {
 
 void usage() {
+  fmt::print("superdem {}", superdem::code_version());
   std::puts(
-      "superdem " SUPERDEM_VERSION
       ": rigid clumps of spheres with frictional contacts\n\n"
       "usage: superdem <command> [options]   (superdem <command> --help for each)\n\n"
       "  run CASE.json     run one simulation case\n"
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
     if (command == "campaign") return superdem::campaign_command(argc - 1, argv + 1);
     if (command == "figures") return superdem::figures_command(argc - 1, argv + 1);
     if (command == "version" || command == "--version") {
-      std::puts(SUPERDEM_VERSION);
+      std::puts(superdem::code_version());
       return 0;
     }
     fmt::print(stderr, "superdem: unknown command \"{}\" (superdem --help lists them)\n", command);

@@ -33,6 +33,7 @@
 #include "parallel/distributed_simulation.hpp"
 #include "parallel/mpi_session.hpp"
 #include "protocols/driver.hpp"
+#include "version/version.hpp"
 
 namespace superdem {
 
@@ -177,7 +178,7 @@ int run_case(const std::string& case_file, std::string output, const std::string
     header = fmt::format(
         "# superdem {} case {}: {} bodies, {} spheres, dt {:.6g} (t_c/{:.1f}), {}, box {:.6g} x {:.6g} x {:.6g}\n{}"
         "#{:>9} {:>12} {:>13} {:>13} {:>13} {:>13} {:>9} {:>9}\n",
-        SUPERDEM_VERSION, config.name, bodies, spheres, config.settings.dt,
+        code_version(), config.name, bodies, spheres, config.settings.dt,
         config.resolved["contact_time"].get<double>() / config.settings.dt,
         config.protocol.is_null() ? fmt::format("{} steps", config.steps)
                                   : "protocol " + config.protocol["type"].get<std::string>(),
@@ -209,7 +210,7 @@ int run_case(const std::string& case_file, std::string output, const std::string
   // Collective: every rank gathers the state; rank 0 writes it. The file name (rank 0's).
   auto write_checkpoint_of = [&](const SystemState& snapshot, const nlohmann::json& driver_state) {
     if (!root) return std::string();
-    const CheckpointInfo info{SUPERDEM_VERSION, config.resolved.dump(), digest, driver_state.dump()};
+    const CheckpointInfo info{code_version(), config.resolved.dump(), digest, driver_state.dump()};
     return folder.write_checkpoint_verified(snapshot, info, config.checkpoint_keep);
   };
   auto checkpoint = [&] { return write_checkpoint_of(sim.snapshot(), driver->state_json()); };
@@ -333,7 +334,7 @@ int run_case(const std::string& case_file, std::string output, const std::string
   if (!config.protocol.is_null()) protocol_result = driver->result(sim);  // collective
   if (!root) return 0;
   nlohmann::json result = {
-      {"code_version", SUPERDEM_VERSION},
+      {"code_version", code_version()},
       {"case", config.resolved},
       {"case_digest", digest},
       {"bodies", bodies},

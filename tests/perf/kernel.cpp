@@ -29,6 +29,7 @@
 #include "dynamics/integrator.hpp"
 #include "dynamics/simulation.hpp"
 #include "io/case_config.hpp"
+#include "version/version.hpp"
 
 using namespace superdem;
 
@@ -116,7 +117,7 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("# superdem %s kernel microbenchmark: the bench's scenes and settings, medians of %d, CPU microseconds per step\n",
-              SUPERDEM_VERSION, repeats);
+              code_version(), repeats);
   std::printf("%-15s %8s %8s %8s | %9s %9s %6s | %8s %8s %7s %7s %7s %7s %7s %7s | %8s %6s | %7s\n", "scene",
               "cands", "touch", "steps", "step", "kernel", "x", "scan*", "law*", "kicks", "drift", "wrap", "frames",
               "rebld?", "builds", "other", "b/step", "guard%");

@@ -47,6 +47,7 @@
 #include "io/case_config.hpp"
 #include "io/error.hpp"
 #include "io/shape_file.hpp"
+#include "version/version.hpp"
 
 using namespace superdem;
 
@@ -350,7 +351,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out);
   std::printf("# superdem %s scaling: dense states from a random gas compressed to union fraction %.4f, and the "
               "anchors' jammed s6 packing tiled; medians of %d (CPU time)\n",
-              SUPERDEM_VERSION, union_phi, repeats);
+              code_version(), union_phi, repeats);
   std::vector<Row> rows;
   for (std::int64_t n : ns) {
     const Dense d = compress(n_rung, n, union_phi, compress_steps, relax_steps);
