@@ -116,6 +116,17 @@ void shake_bodies(Engine& sim, double speed) {
   for (std::size_t k = 0; k < sim.owned_count(); ++k) b.velocity[k] -= mean;
 }
 
+double PackingProtocol::shake_speed(const Engine& sim) const {
+  const Bodies& b = sim.local_bodies();
+  double local = 0.0;
+  for (std::size_t k = 0; k < sim.owned_count(); ++k) local += sim.shapes()[b.shape[k]].bounding_radius;
+  const double mean_radius = sim.sum_over_ranks({local})[0] / std::max<double>(1.0, sim.global_body_count());
+  // Under the drag a body of speed v goes v drag_time: one stage's opening of a contact gap,
+  // doubled for every further column in a row (the least shake that breaks the column).
+  const double doubling = std::pow(2.0, static_cast<double>(std::min<std::int64_t>(consecutive_columns_ - 1, 10)));
+  return settings_.column_shake * settings_.stage_strain * 2.0 * mean_radius / settings_.drag_time * doubling;
+}
+
 void PackingProtocol::probe(const Engine& sim) {
   // The packing is at rest (or as near as relax_time allows): P_c decides the next box.
   ++probes_;
@@ -207,8 +218,10 @@ bool PackingProtocol::advance(Engine& sim) {
           probe(sim);
           if (column) {
             ++columns_;
-            if (settings_.column_shake > 0.0)
-              shake_bodies(sim, settings_.column_shake * std::sqrt(target * sim.settings().contact.kn));
+            ++consecutive_columns_;
+            if (settings_.column_shake > 0.0) shake_bodies(sim, shake_speed(sim));
+          } else {
+            consecutive_columns_ = 0;
           }
           start(PackingPhase::compress, sim);
         }
@@ -276,6 +289,7 @@ nlohmann::json PackingProtocol::state_json() const {
                       {"jammed", jammed_},
                       {"probes", probes_},
                       {"column_verdicts", columns_},
+                      {"consecutive_column_verdicts", consecutive_columns_},
                       {"under_target", under_target_},
                       {"audit", audit_}};
   j["target_log_length"] = target_log_length_ ? nlohmann::json(*target_log_length_) : nlohmann::json(nullptr);
@@ -298,6 +312,7 @@ void PackingProtocol::restore(const nlohmann::json& state) {
     probes_ = state.at("probes").get<std::int64_t>();
     // Checkpoints written before the count existed (2026-12-20) resume with none counted.
     columns_ = state.value("column_verdicts", std::int64_t{0});
+    consecutive_columns_ = state.value("consecutive_column_verdicts", std::int64_t{0});
     under_target_ = state.at("under_target").get<std::int64_t>();
     audit_ = state.at("audit");
     const nlohmann::json& target = state.at("target_log_length");

@@ -50,8 +50,12 @@
 ///     without rattlers, sigma_yy / sigma_xx = 6e-5). Such a state is not jammed: the probe
 ///     after that hold opens the box by one stage and shakes the bodies (shake_bodies: random
 ///     velocities from the case's checkpointed random stream, each component of standard
-///     deviation `column_shake` x sqrt(P_target / rho), a gas whose kinetic pressure is of the
-///     order of the target's), and the search starts again. Opening alone is not enough: the
+///     deviation `column_shake` x stage_strain x 2 r / drag_time, r the mean bounding radius:
+///     under the drag a body moves about as far as one stage opens the gap between two
+///     neighbours; doubled for each further column in a row, up to 1024 times), and the search
+///     starts again. The least shake that breaks the column: a shake of sqrt(P_target / rho),
+///     tried first (about 10 times the first step), broke it but also annealed frictional
+///     packings (s = 6, mu = 1: phi 0.566 -> 0.586 over four seeds, 1.8 combined standard errors). Opening alone is not enough: the
 ///     rattlers are at rest where the column left them, so the next compression builds the
 ///     same column again (measured: a 100-body s = 6, mu = 0.001 packing looped on it for more
 ///     than 400 holds, t = 4300). (A test on the stress's isotropy, tried first, rejected jammed
@@ -83,8 +87,8 @@ struct PackingSettings {
   /// non-rattler fraction of the bodies at the end, at least (the fidelity campaign's jammed
   /// packings: 0.65 to 1, the frictional ones lowest; the column: 0)
   double backbone_fraction = 0.5;
-  /// velocity of the shake after a column verdict, per component, in sqrt(P_target / rho)
-  /// (0: open the box without shaking)
+  /// the shake after a column verdict, per velocity component, in stage_strain x 2 r /
+  /// drag_time (r the mean bounding radius; 0: open the box without shaking)
   double column_shake = 1.0;
   std::int64_t measure_every = 20; ///< steps between measurements
   double max_time = 1e4;           ///< give up (an error) after this simulated time
@@ -129,6 +133,7 @@ class PackingProtocol {
  private:
   void start(PackingPhase phase, const Engine& sim);
   void probe(const Engine& sim);
+  double shake_speed(const Engine& sim) const;
   bool judge(const Engine& sim);
   bool column_ = false;  ///< the last judge() found too few non-rattlers; read by the next probe
   PackingSettings settings_;
@@ -143,6 +148,7 @@ class PackingProtocol {
   std::optional<std::pair<double, double>> previous_;  ///< (ln L, P_c) of the previous jammed probe
   std::int64_t probes_ = 0;
   std::int64_t columns_ = 0;               ///< holds that failed on the backbone
+  std::int64_t consecutive_columns_ = 0;   ///< of them, the last ones in a row (the shake doubles)
   std::int64_t under_target_ = 0;          ///< consecutive jammed probes below the target
   nlohmann::json audit_ = nlohmann::json::object();
 };
