@@ -39,6 +39,126 @@ double ContactList::required_reach(const SystemState& state) const {
   return 2.0 * largest + skin_;
 }
 
+/// The body pairs of the cell path: bodies binned by cell (a counting sort, so each cell's
+/// bodies are contiguous, with their centres and bounding radii), then every pair of cells within the
+/// stencil visited once, the cell with itself and each neighbour cell of higher index, with
+/// the lattice vector of the neighbour's image added to its centres. The stencil is the 3 x 3
+/// x 3 cells around, except that in the rows across y's periodic boundary the x offsets
+/// follow the image's tilt shift s (in cells, +-tilt / width): -ceil(s) - 1 to -floor(s) + 1,
+/// which holds every centre within one cell of the shifted image and mirrors itself (-s on
+/// the other side), so that the pair of cells is met from both or neither. No minimum image per pair: with at
+/// least 3 cells per axis (and more than 2 x_range + 1 along x) the stencil's cells are
+/// distinct, so a pair within reach is met exactly once, at the image that brings it within
+/// reach. Centres are first reduced into the box (periodic axes), so that a centre's
+/// cell and its coordinates agree; the reduction changes a centre by a lattice vector, which no
+/// distance modulo the lattice sees.
+void ContactList::bin_pairs(const SystemState& state, const Eigen::Vector3i& cells,
+                            const std::vector<char>* owned) {
+  const Bodies& bodies = state.bodies;
+  const Box& box = state.box;
+  const int n = static_cast<int>(bodies.size());
+  const int cell_count = cells.prod();
+  const Vec3 inverse(1.0 / box.length.x(), 1.0 / box.length.y(), 1.0 / box.length.z());
+  auto index = [&](int x, int y, int z) { return (z * cells.y() + y) * cells.x() + x; };
+  bin_cell_.resize(n);
+  bin_start_.assign(cell_count + 1, 0);
+  bin_centre_.resize(n);
+  for (int b = 0; b < n; ++b) {
+    Vec3 x = bodies.position[b];
+    if (box.periodic[1]) {
+      const double wraps = std::floor((x.y() - box.lo.y()) * inverse.y());
+      x.y() -= wraps * box.length.y();
+      x.x() -= wraps * box.tilt_xy;
+    }
+    for (int a : {0, 2})
+      if (box.periodic[a]) x(a) -= std::floor((x(a) - box.lo(a)) * inverse(a)) * box.length(a);
+    Eigen::Vector3i c;
+    for (int a = 0; a < 3; ++a)
+      c(a) = std::clamp(static_cast<int>(std::floor((x(a) - box.lo(a)) * inverse(a) * cells(a))), 0, cells(a) - 1);
+    bin_cell_[b] = index(c.x(), c.y(), c.z());
+    bin_centre_[b] = x;
+    ++bin_start_[bin_cell_[b] + 1];
+  }
+  for (int c = 0; c < cell_count; ++c) bin_start_[c + 1] += bin_start_[c];
+  // Slots in cell order (ascending slot within a cell), their centres and bounding radii.
+  bin_slot_.resize(n);
+  bin_x_.resize(n);
+  bin_radius_.resize(n);
+  bin_owned_.resize(n);
+  {
+    std::vector<int> cursor(bin_start_.begin(), bin_start_.end() - 1);
+    for (int b = 0; b < n; ++b) {
+      const int k = cursor[bin_cell_[b]]++;
+      bin_slot_[k] = b;
+      bin_x_[k] = bin_centre_[b];
+      bin_radius_[k] = state.shapes[bodies.shape[b]].bounding_radius;
+      bin_owned_[k] = owned ? (*owned)[b] : 1;
+    }
+  }
+  auto add = [&](int ki, int kj) {
+    int i = bin_slot_[ki], j = bin_slot_[kj];
+    if (bodies.id[i] > bodies.id[j]) std::swap(i, j);  // i: the smaller id (see the header)
+    const Shape& si = state.shapes[bodies.shape[i]];
+    const Shape& sj = state.shapes[bodies.shape[j]];
+    body_pairs.push_back({i, j, effective_mass(si.mass(), sj.mass())});
+  };
+  auto within = [&](int ki, int kj, const Vec3& shift) {
+    const Vec3 d = bin_x_[ki] - bin_x_[kj] - shift;
+    const double cut = bin_radius_[ki] + bin_radius_[kj] + skin_;
+    return d.squaredNorm() < cut * cut && (bin_owned_[ki] || bin_owned_[kj]);
+  };
+  const Vec3 x_image(box.length.x(), 0.0, 0.0), y_image(box.tilt_xy, box.length.y(), 0.0),
+      z_image(0.0, 0.0, box.length.z());
+  for (int cz = 0; cz < cells.z(); ++cz)
+    for (int cy = 0; cy < cells.y(); ++cy)
+      for (int cx = 0; cx < cells.x(); ++cx) {
+        const int c = index(cx, cy, cz);
+        const int c_begin = bin_start_[c], c_end = bin_start_[c + 1];
+        if (c_begin == c_end) continue;
+        for (int ki = c_begin; ki < c_end; ++ki)
+          for (int kj = ki + 1; kj < c_end; ++kj)
+            if (within(ki, kj, Vec3::Zero())) add(ki, kj);
+        for (int dz = -1; dz <= 1; ++dz) {
+          int z = cz + dz, wz = 0;
+          if (z < 0 || z >= cells.z()) {
+            if (!box.periodic[2]) continue;
+            wz = z < 0 ? -1 : 1;
+            z -= wz * cells.z();
+          }
+          for (int dy = -1; dy <= 1; ++dy) {
+            int y = cy + dy, wy = 0;
+            if (y < 0 || y >= cells.y()) {
+              if (!box.periodic[1]) continue;
+              wy = y < 0 ? -1 : 1;
+              y -= wy * cells.y();
+            }
+            // Only a y wrap shifts the image by the tilt: that row's x offsets follow it. The
+            // image of a centre in cell x + dx lies t = wy tilt / (cell width) cells further,
+            // and within a cell of cx when dx is within one of -t.
+            const double t = -wy * box.tilt_xy * cells.x() * inverse.x();
+            const int dx_lo = wy == 0 ? -1 : static_cast<int>(std::floor(t)) - 1;
+            const int dx_hi = wy == 0 ? 1 : static_cast<int>(std::ceil(t)) + 1;
+            for (int dx = dx_lo; dx <= dx_hi; ++dx) {
+              int x = cx + dx, wx = 0;
+              if (x < 0 || x >= cells.x()) {
+                if (!box.periodic[0]) continue;
+                wx = x < 0 ? -1 : 1;
+                x -= wx * cells.x();
+              }
+              const int other = index(x, y, z);
+              if (other <= c) continue;  // the lower cell of the two visits the pair
+              const int o_begin = bin_start_[other], o_end = bin_start_[other + 1];
+              if (o_begin == o_end) continue;
+              const Vec3 shift = wx * x_image + wy * y_image + wz * z_image;
+              for (int ki = c_begin; ki < c_end; ++ki)
+                for (int kj = o_begin; kj < o_end; ++kj)
+                  if (within(ki, kj, shift)) add(ki, kj);
+            }
+          }
+        }
+      }
+}
+
 void ContactList::build_body_pairs(const SystemState& state, const std::vector<char>* owned) {
   const Bodies& bodies = state.bodies;
   const Box& box = state.box;
@@ -66,57 +186,43 @@ void ContactList::build_body_pairs(const SystemState& state, const std::vector<c
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j) consider(static_cast<int>(i), static_cast<int>(j));
   } else {
-    auto cell_of = [&](const Vec3& x) {
-      Eigen::Vector3i c;
-      for (int a = 0; a < 3; ++a) {
-        const double f = (x(a) - box.lo(a)) / box.length(a);
-        c(a) = std::clamp(static_cast<int>(std::floor(f * cells(a))), 0, cells(a) - 1);
-      }
-      return c;
-    };
-    const int cell_count = cells.prod();
-    std::vector<int> head(cell_count, -1), next(n, -1);
-    auto index = [&](const Eigen::Vector3i& c) { return (c.z() * cells.y() + c.y()) * cells.x() + c.x(); };
-    for (int b = static_cast<int>(n) - 1; b >= 0; --b) {
-      const int c = index(cell_of(bodies.position[b]));
-      next[b] = head[c];
-      head[c] = b;
-    }
-    // Pairs are (i, j > i): past the last owned slot every pair is a ghost pair, out of scope.
-    std::size_t end = n;
-    if (owned) {
-      end = 0;
-      for (std::size_t b = 0; b < n; ++b)
-        if ((*owned)[b]) end = b + 1;
-    }
-    std::vector<int> neighbour_cells;
-    for (std::size_t i = 0; i < end; ++i) {
-      const Eigen::Vector3i ci = cell_of(bodies.position[i]);
-      neighbour_cells.clear();
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -x_range; dx <= x_range; ++dx) {
-            Eigen::Vector3i c(ci.x() + dx, ci.y() + dy, ci.z() + dz);
-            bool outside = false;
-            for (int a = 0; a < 3; ++a) {
-              if (c(a) < 0 || c(a) >= cells(a)) {
-                if (!box.periodic[a]) outside = true;
-                c(a) = (c(a) % cells(a) + cells(a)) % cells(a);
-              }
-            }
-            if (!outside) neighbour_cells.push_back(index(c));
-          }
-      // No cell comes twice: brute force is taken unless there are at least 3 cells per axis
-      // and more than 2 x_range + 1 along x, so the wrapped offsets are distinct.
-      for (int c : neighbour_cells)
-        for (int j = head[c]; j >= 0; j = next[j])
-          if (j > static_cast<int>(i)) consider(static_cast<int>(i), j);
+    bin_pairs(state, cells, owned);
+  }
+  sort_body_pairs(bodies);
+}
+
+void ContactList::sort_body_pairs(const Bodies& bodies) {
+  // By (id_i, id_j): a counting sort on the rank of id_i (slots are in id order in the serial
+  // engine; on a rank of the parallel engine ghosts follow the owned bodies), then each body's
+  // few partners by id_j: linear in the pairs.
+  const std::vector<std::int64_t>& id = bodies.id;
+  const std::size_t n = bodies.size();
+  sort_rank_.resize(n);
+  if (std::is_sorted(id.begin(), id.end())) {
+    for (std::size_t b = 0; b < n; ++b) sort_rank_[b] = static_cast<int>(b);
+  } else {
+    sort_slots_.resize(n);
+    for (std::size_t b = 0; b < n; ++b) sort_slots_[b] = static_cast<int>(b);
+    std::sort(sort_slots_.begin(), sort_slots_.end(), [&](int a, int b) { return id[a] < id[b]; });
+    for (std::size_t r = 0; r < n; ++r) sort_rank_[sort_slots_[r]] = static_cast<int>(r);
+  }
+  sort_start_.assign(n + 1, 0);
+  for (const BodyPair& p : body_pairs) ++sort_start_[sort_rank_[p.i] + 1];
+  for (std::size_t r = 0; r < n; ++r) sort_start_[r + 1] += sort_start_[r];
+  sort_pairs_.resize(body_pairs.size());
+  {
+    std::vector<int> cursor(sort_start_.begin(), sort_start_.end() - 1);
+    for (const BodyPair& p : body_pairs) sort_pairs_[cursor[sort_rank_[p.i]]++] = p;
+  }
+  for (std::size_t r = 0; r < n; ++r) {  // insertion sort: a body has a few partners
+    for (int k = sort_start_[r] + 1; k < sort_start_[r + 1]; ++k) {
+      const BodyPair p = sort_pairs_[k];
+      int m = k;
+      for (; m > sort_start_[r] && id[sort_pairs_[m - 1].j] > id[p.j]; --m) sort_pairs_[m] = sort_pairs_[m - 1];
+      sort_pairs_[m] = p;
     }
   }
-  const std::vector<std::int64_t>& id = bodies.id;
-  std::sort(body_pairs.begin(), body_pairs.end(), [&](const BodyPair& a, const BodyPair& b) {
-    return std::tie(id[a.i], id[a.j]) < std::tie(id[b.i], id[b.j]);
-  });
+  body_pairs.swap(sort_pairs_);
 }
 
 void ContactList::build(const SystemState& state, const SphereFrames& frames, std::int64_t previous_evaluation) {

@@ -75,12 +75,21 @@ class ContactList {
 
  private:
   void build_body_pairs(const SystemState& state, const std::vector<char>* owned);
+  void bin_pairs(const SystemState& state, const Eigen::Vector3i& cells, const std::vector<char>* owned);
+  void sort_body_pairs(const Bodies& bodies);
   double skin_;
   std::int64_t builds_ = 0;
   std::vector<Vec3> built_unwrapped_;
   std::vector<Quat> built_orientation_;
   Vec3 built_length_ = Vec3::Zero();
   double built_tilt_ = 0.0;
+  // Scratch of bin_pairs, kept between builds (no allocation per build).
+  std::vector<int> bin_cell_, bin_start_, bin_slot_;
+  std::vector<Vec3> bin_centre_, bin_x_;
+  std::vector<double> bin_radius_;
+  std::vector<char> bin_owned_;
+  std::vector<int> sort_rank_, sort_slots_, sort_start_;
+  std::vector<BodyPair> sort_pairs_;
 };
 
 }  // namespace superdem

@@ -129,3 +129,74 @@ TEST(ContactList, StaysCompleteUntilItAsksForARebuild) {
   EXPECT_GT(checked, 3);
   EXPECT_LT(checked, 200);  // it did ask for a rebuild eventually
 }
+
+namespace {
+
+/// brute_force with the box's own minimum image (tilt included), sphere by sphere.
+PairSet brute_force_images(const SystemState& s, double extra) {
+  PairSet out;
+  const Bodies& b = s.bodies;
+  for (std::size_t i = 0; i < b.size(); ++i)
+    for (std::size_t j = i + 1; j < b.size(); ++j) {
+      const Shape& si = s.shapes[b.shape[i]];
+      const Shape& sj = s.shapes[b.shape[j]];
+      // Exact prefilter: no sphere pair within reach if the bounding spheres are not.
+      if (minimum_image(s.box, b.position[i] - b.position[j]).norm() >= si.bounding_radius + sj.bounding_radius + extra)
+        continue;
+      for (int a : si.contact_spheres)
+        for (int c : sj.contact_spheres) {
+          const Vec3 xa = b.position[i] + b.orientation[i] * si.spheres[a].centre;
+          const Vec3 xc = b.position[j] + b.orientation[j] * sj.spheres[c].centre;
+          const Vec3 d = minimum_image(s.box, xa - xc);
+          if (d.norm() < si.spheres[a].radius + sj.spheres[c].radius + extra) out.insert({(int)i, (int)j, a, c});
+        }
+    }
+  return out;
+}
+
+}  // namespace
+
+TEST(ContactList, CellBinningMatchesBruteForceInATiltedBox) {
+  // The cell path's stencil follows the tilt across y (x offsets floor(t) - 1 to ceil(t) + 1):
+  // tilts of either sign, below and above one cell (s = 3 clumps, reach 2 x 1.199 + 0.1: 9
+  // cells of 2.67; tilts up to 5.3 keep the cell path, 2 x_range + 1 < 9).
+  for (double tilt : {0.7, -2.9, 4.1, -5.2}) {
+    SystemState s = random_packing(400, 24.0, 17);
+    s.box.tilt_xy = tilt;
+    wrap_into_box(s.box, s.bodies);
+    SphereFrames f;
+    f.layout(s);
+    f.update(s);
+    ContactList list(0.1);
+    list.build(s, f, -1);
+    const PairSet expected = brute_force_images(s, 0.1);
+    EXPECT_EQ(listed(s, f, list, false), expected) << "tilt " << tilt;
+    int across = 0;  // pairs met through the tilted boundary, for the test to mean something
+    for (const auto& [i, j, a, c] : expected)
+      if (std::abs(s.bodies.position[i].y() - s.bodies.position[j].y()) > 12.0) ++across;
+    EXPECT_GT(across, 20) << "tilt " << tilt;
+  }
+}
+
+TEST(ContactList, CellBinningTakesCentresOutsideTheBox) {
+  // Centres a few box lengths away (not yet wrapped): the same pairs as when wrapped.
+  SystemState s = random_packing(400, 24.0, 23);
+  s.box.tilt_xy = 1.3;
+  SystemState shifted = s;
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> lattice(-2, 2);
+  for (Vec3& x : shifted.bodies.position) {
+    const int nx = lattice(rng), ny = lattice(rng), nz = lattice(rng);
+    x += Vec3(nx * 24.0 + ny * 1.3, ny * 24.0, nz * 24.0);
+  }
+  SphereFrames f, g;
+  f.layout(s);
+  f.update(s);
+  g.layout(shifted);
+  g.update(shifted);
+  ContactList a(0.1), b(0.1);
+  a.build(s, f, -1);
+  b.build(shifted, g, -1);
+  EXPECT_EQ(listed(shifted, g, b, false), listed(s, f, a, false));
+  EXPECT_EQ(listed(s, f, a, false), brute_force_images(s, 0.1));
+}
