@@ -109,6 +109,16 @@ void ContactList::bin_pairs(const SystemState& state, const Eigen::Vector3i& cel
   };
   const Vec3 x_image(box.length.x(), 0.0, 0.0), y_image(box.tilt_xy, box.length.y(), 0.0),
       z_image(0.0, 0.0, box.length.z());
+  // Cell index `c` along `axis` brought into the box (c changes) and the box lengths that took
+  // (-1, 0 or 1; the stencil never reaches further); false past a wall.
+  auto into_box = [&](int axis, int& c, int& wraps) {
+    wraps = 0;
+    if (c >= 0 && c < cells(axis)) return true;
+    if (!box.periodic[axis]) return false;
+    wraps = c < 0 ? -1 : 1;
+    c -= wraps * cells(axis);
+    return true;
+  };
   for (int cz = 0; cz < cells.z(); ++cz)
     for (int cy = 0; cy < cells.y(); ++cy)
       for (int cx = 0; cx < cells.x(); ++cx) {
@@ -119,19 +129,11 @@ void ContactList::bin_pairs(const SystemState& state, const Eigen::Vector3i& cel
           for (int kj = ki + 1; kj < c_end; ++kj)
             if (within(ki, kj, Vec3::Zero())) add(ki, kj);
         for (int dz = -1; dz <= 1; ++dz) {
-          int z = cz + dz, wz = 0;
-          if (z < 0 || z >= cells.z()) {
-            if (!box.periodic[2]) continue;
-            wz = z < 0 ? -1 : 1;
-            z -= wz * cells.z();
-          }
+          int z = cz + dz, wz;
+          if (!into_box(2, z, wz)) continue;
           for (int dy = -1; dy <= 1; ++dy) {
-            int y = cy + dy, wy = 0;
-            if (y < 0 || y >= cells.y()) {
-              if (!box.periodic[1]) continue;
-              wy = y < 0 ? -1 : 1;
-              y -= wy * cells.y();
-            }
+            int y = cy + dy, wy;
+            if (!into_box(1, y, wy)) continue;
             // Only a y wrap shifts the image by the tilt: that row's x offsets follow it. The
             // image of a centre in cell x + dx lies t = wy tilt / (cell width) cells further,
             // and within a cell of cx when dx is within one of -t.
@@ -139,12 +141,8 @@ void ContactList::bin_pairs(const SystemState& state, const Eigen::Vector3i& cel
             const int dx_lo = wy == 0 ? -1 : static_cast<int>(std::floor(t)) - 1;
             const int dx_hi = wy == 0 ? 1 : static_cast<int>(std::ceil(t)) + 1;
             for (int dx = dx_lo; dx <= dx_hi; ++dx) {
-              int x = cx + dx, wx = 0;
-              if (x < 0 || x >= cells.x()) {
-                if (!box.periodic[0]) continue;
-                wx = x < 0 ? -1 : 1;
-                x -= wx * cells.x();
-              }
+              int x = cx + dx, wx;
+              if (!into_box(0, x, wx)) continue;
               const int other = index(x, y, z);
               if (other <= c) continue;  // the lower cell of the two visits the pair
               const int o_begin = bin_start_[other], o_end = bin_start_[other + 1];

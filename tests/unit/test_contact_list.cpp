@@ -16,7 +16,8 @@ namespace {
 using PairSet = std::set<std::tuple<int, int, int, int>>;  // body i, body j, sphere a, sphere b
 
 /// Every sphere pair of different bodies closer than r_a + r_b + extra, by brute force over
-/// the spheres' own minimum images (independent of the list's body-level reasoning).
+/// the spheres' own minimum images (the box's, tilt included; independent of the list's cells
+/// and culls).
 PairSet brute_force(const SystemState& s, double extra) {
   PairSet out;
   const Bodies& b = s.bodies;
@@ -24,14 +25,15 @@ PairSet brute_force(const SystemState& s, double extra) {
     for (std::size_t j = i + 1; j < b.size(); ++j) {
       const Shape& si = s.shapes[b.shape[i]];
       const Shape& sj = s.shapes[b.shape[j]];
+      // Exact prefilter: no sphere pair within reach if the bounding spheres are not.
+      if (minimum_image(s.box, b.position[i] - b.position[j]).norm() >= si.bounding_radius + sj.bounding_radius + extra)
+        continue;
       for (int a : si.contact_spheres)
         for (int c : sj.contact_spheres) {
           const Vec3 xa = b.position[i] + b.orientation[i] * si.spheres[a].centre;
           const Vec3 xc = b.position[j] + b.orientation[j] * sj.spheres[c].centre;
-          Vec3 d = xa - xc;
-          for (int k = 0; k < 3; ++k) d(k) -= std::nearbyint(d(k) / s.box.length(k)) * s.box.length(k);
-          const double cut = si.spheres[a].radius + sj.spheres[c].radius + extra;
-          if (d.norm() < cut) out.insert({(int)i, (int)j, a, c});
+          const Vec3 d = minimum_image(s.box, xa - xc);
+          if (d.norm() < si.spheres[a].radius + sj.spheres[c].radius + extra) out.insert({(int)i, (int)j, a, c});
         }
     }
   return out;
@@ -130,32 +132,6 @@ TEST(ContactList, StaysCompleteUntilItAsksForARebuild) {
   EXPECT_LT(checked, 200);  // it did ask for a rebuild eventually
 }
 
-namespace {
-
-/// brute_force with the box's own minimum image (tilt included), sphere by sphere.
-PairSet brute_force_images(const SystemState& s, double extra) {
-  PairSet out;
-  const Bodies& b = s.bodies;
-  for (std::size_t i = 0; i < b.size(); ++i)
-    for (std::size_t j = i + 1; j < b.size(); ++j) {
-      const Shape& si = s.shapes[b.shape[i]];
-      const Shape& sj = s.shapes[b.shape[j]];
-      // Exact prefilter: no sphere pair within reach if the bounding spheres are not.
-      if (minimum_image(s.box, b.position[i] - b.position[j]).norm() >= si.bounding_radius + sj.bounding_radius + extra)
-        continue;
-      for (int a : si.contact_spheres)
-        for (int c : sj.contact_spheres) {
-          const Vec3 xa = b.position[i] + b.orientation[i] * si.spheres[a].centre;
-          const Vec3 xc = b.position[j] + b.orientation[j] * sj.spheres[c].centre;
-          const Vec3 d = minimum_image(s.box, xa - xc);
-          if (d.norm() < si.spheres[a].radius + sj.spheres[c].radius + extra) out.insert({(int)i, (int)j, a, c});
-        }
-    }
-  return out;
-}
-
-}  // namespace
-
 TEST(ContactList, CellBinningMatchesBruteForceInATiltedBox) {
   // The cell path's stencil follows the tilt across y (x offsets floor(t) - 1 to ceil(t) + 1):
   // tilts of either sign, below and above one cell (s = 3 clumps, reach 2 x 1.199 + 0.1: 9
@@ -169,7 +145,7 @@ TEST(ContactList, CellBinningMatchesBruteForceInATiltedBox) {
     f.update(s);
     ContactList list(0.1);
     list.build(s, f, -1);
-    const PairSet expected = brute_force_images(s, 0.1);
+    const PairSet expected = brute_force(s, 0.1);
     EXPECT_EQ(listed(s, f, list, false), expected) << "tilt " << tilt;
     int across = 0;  // pairs met through the tilted boundary, for the test to mean something
     for (const auto& [i, j, a, c] : expected)
@@ -198,5 +174,5 @@ TEST(ContactList, CellBinningTakesCentresOutsideTheBox) {
   a.build(s, f, -1);
   b.build(shifted, g, -1);
   EXPECT_EQ(listed(shifted, g, b, false), listed(s, f, a, false));
-  EXPECT_EQ(listed(s, f, a, false), brute_force_images(s, 0.1));
+  EXPECT_EQ(listed(s, f, a, false), brute_force(s, 0.1));
 }
