@@ -273,9 +273,13 @@ bool PackingProtocol::judge(const Engine& sim) {
               {"force_fraction", settings_.force_fraction},
               {"backbone_fraction", settings_.backbone_fraction},
               {"hold_time_drag_off", settings_.hold_time}}}};
-  column_ = backbone < settings_.backbone_fraction;
-  return std::abs(pressure_ / settings_.target_pressure - 1.0) <= settings_.tolerance &&
-         kinetic_ratio <= settings_.kinetic_fraction && force_ratio <= settings_.force_fraction && !column_;
+  // A column still carries the target pressure; a packing that collapsed during the hold (P_c
+  // far below it, every body a rattler: frictional packings do, measured) failed on pressure,
+  // is searched on as unjammed and is not shaken.
+  const bool in_tolerance = std::abs(pressure_ / settings_.target_pressure - 1.0) <= settings_.tolerance;
+  column_ = in_tolerance && backbone < settings_.backbone_fraction;
+  return in_tolerance && kinetic_ratio <= settings_.kinetic_fraction && force_ratio <= settings_.force_fraction &&
+         !column_;
 }
 
 nlohmann::json PackingProtocol::state_json() const {
