@@ -13,9 +13,10 @@ using namespace superdem::packing_tests;
 TEST(PackingSlow, ThousandFrictionlessSpheres) {
   Packed p = pack_spheres(1000, 0.0, 1, 0.3);
   // The issue asks for 0.634-0.645 (random close packing). This protocol's fast compression,
-  // which near-cubes need so as not to order, measures 0.629-0.633 for 500-1000 spheres
-  // (0.6318 at compression rate 0.05, 0.6333 at 0.01: slower is denser); the bound is what the
-  // protocol gives, and the deviation is stated in README ("The packing protocol").
+  // which near-cubes need so as not to order, measured 0.629-0.633 for 500-1000 spheres with a
+  // 2-unit hold (0.6318 at compression rate 0.05, 0.6333 at 0.01: slower is denser); with the
+  // 8-unit hold of 2026-12-20 this seed gives 0.6375, z 6.035. The bound keeps the lower end
+  // the protocol has given; the deviation is stated in README ("The packing protocol").
   expect_packed_within(p, 0.625, 0.645, 5.9, 6.1);
 }
 
