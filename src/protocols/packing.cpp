@@ -127,10 +127,9 @@ double PackingProtocol::shake_speed(const Engine& sim) const {
   return settings_.column_shake * settings_.stage_strain * 2.0 * mean_radius / settings_.drag_time * doubling;
 }
 
-void PackingProtocol::probe(const Engine& sim) {
+void PackingProtocol::probe(const Engine& sim, bool column) {
   // The packing is at rest (or as near as relax_time allows): P_c decides the next box.
   ++probes_;
-  const bool column = std::exchange(column_, false);  // judge's verdict holds for this probe only
   const double here = log_length(sim);
   const double target = settings_.target_pressure;
   if (pressure_ <= 1e-3 * target) {
@@ -211,12 +210,12 @@ bool PackingProtocol::advance(Engine& sim) {
     }
     case PackingPhase::hold:
       if (elapsed >= settings_.hold_time) {
-        if (judge(sim)) {
+        const HoldVerdict verdict = judge(sim);
+        if (verdict.done) {
           phase_ = PackingPhase::done;
         } else {
-          const bool column = column_;  // probe() consumes the verdict
-          probe(sim);
-          if (column) {
+          probe(sim, verdict.column);
+          if (verdict.column) {
             ++columns_;
             ++consecutive_columns_;
             if (settings_.column_shake > 0.0) shake_bodies(sim, shake_speed(sim));
@@ -233,7 +232,7 @@ bool PackingProtocol::advance(Engine& sim) {
   return phase_ == PackingPhase::done;
 }
 
-bool PackingProtocol::judge(const Engine& sim) {
+PackingProtocol::HoldVerdict PackingProtocol::judge(const Engine& sim) {
   const Observation o = sim.observe();
   const std::vector<ContactRecord> contacts = sim.contacts();
   double mean_normal = 0.0;
@@ -277,9 +276,10 @@ bool PackingProtocol::judge(const Engine& sim) {
   // far below it, every body a rattler: frictional packings do, measured) failed on pressure,
   // is searched on as unjammed and is not shaken.
   const bool in_tolerance = std::abs(pressure_ / settings_.target_pressure - 1.0) <= settings_.tolerance;
-  column_ = in_tolerance && backbone < settings_.backbone_fraction;
-  return in_tolerance && kinetic_ratio <= settings_.kinetic_fraction && force_ratio <= settings_.force_fraction &&
-         !column_;
+  const bool column = in_tolerance && backbone < settings_.backbone_fraction;
+  return {in_tolerance && kinetic_ratio <= settings_.kinetic_fraction && force_ratio <= settings_.force_fraction &&
+              !column,
+          column};
 }
 
 nlohmann::json PackingProtocol::state_json() const {

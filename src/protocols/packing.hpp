@@ -55,9 +55,9 @@
 ///     neighbours; doubled for each further column in a row, up to 1024 times), and the search
 ///     starts again. The least shake that breaks the column: a shake of sqrt(P_target / rho),
 ///     tried first (about 10 times the first step), broke it but also annealed frictional
-///     packings (s = 6, mu = 1: phi 0.566 -> 0.586 over four seeds, 1.8 combined standard errors). Opening alone is not enough: the
-///     rattlers are at rest where the column left them, so the next compression builds the
-///     same column again (measured: a 100-body s = 6, mu = 0.001 packing looped on it for more
+///     packings (s = 6, mu = 1: phi 0.566 -> 0.586 over four seeds, 1.8 combined standard
+///     errors). Opening alone is not enough: the rattlers are at rest where the column left
+///     them, so the next compression builds the same column again (measured: a 100-body s = 6, mu = 0.001 packing looped on it for more
 ///     than 400 holds, t = 4300). (A test on the stress's isotropy, tried first, rejected jammed
 ///     packings too: a partly ordered 125-sphere s = 6 packing with z = 7.2 has principal
 ///     stresses 0.52 : 1.82 : 3.56.)
@@ -132,10 +132,14 @@ class PackingProtocol {
 
  private:
   void start(PackingPhase phase, const Engine& sim);
-  void probe(const Engine& sim);
+  /// `column`: the hold before found a column (judge), so the box opens by one stage.
+  void probe(const Engine& sim, bool column = false);
   double shake_speed(const Engine& sim) const;
-  bool judge(const Engine& sim);
-  bool column_ = false;  ///< the last judge() found too few non-rattlers; read by the next probe
+  struct HoldVerdict {
+    bool done;    ///< every stopping criterion met
+    bool column;  ///< the target pressure carried with too few non-rattlers
+  };
+  HoldVerdict judge(const Engine& sim);
   PackingSettings settings_;
   PackingPhase phase_ = PackingPhase::compress;
   double pressure_ = 0.0;                  ///< P_c of the last measurement
