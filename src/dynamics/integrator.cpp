@@ -1,6 +1,7 @@
 #include "dynamics/integrator.hpp"
 
 #include <algorithm>
+#include <vector>
 
 #include "math/quaternion.hpp"
 
@@ -8,10 +9,25 @@ namespace superdem {
 
 void kick(Bodies& bodies, const std::vector<Shape>& shapes, double h, std::size_t count) {
   const std::size_t n = std::min(count, bodies.size());
+  // h/m per shape, computed as a body would (h * (1/m)): a body then costs one load, not a
+  // shape's lookup and a division.
+  constexpr std::size_t few = 16;
+  double few_scales[few];
+  std::vector<double> many_scales;
+  double* scale = few_scales;
+  if (shapes.size() > few) {
+    many_scales.resize(shapes.size());
+    scale = many_scales.data();
+  }
+  for (std::size_t s = 0; s < shapes.size(); ++s) scale[s] = h * (1.0 / shapes[s].mass());
+  const int* shape = bodies.shape.data();
+  Vec3* velocity = bodies.velocity.data();
+  Vec3* angular_momentum = bodies.angular_momentum.data();
+  const Vec3* force = bodies.force.data();
+  const Vec3* torque = bodies.torque.data();
   for (std::size_t b = 0; b < n; ++b) {
-    const double inverse_mass = 1.0 / shapes[bodies.shape[b]].mass();
-    bodies.velocity[b] += (h * inverse_mass) * bodies.force[b];
-    bodies.angular_momentum[b] += h * bodies.torque[b];
+    velocity[b] += scale[shape[b]] * force[b];
+    angular_momentum[b] += h * torque[b];
   }
 }
 

@@ -339,13 +339,28 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
 bool ContactList::needs_rebuild(const SystemState& state) const {
   const Bodies& bodies = state.bodies;
   if (built_unwrapped_.size() != bodies.size()) return true;
-  double largest = 0.0;
+  // A centred sphere's turn moves none of its surface (Shape::orientation_free): its bound is its
+  // displacement, whose largest square is taken and rooted once.
+  double largest = 0.0, largest_free_squared = 0.0;
+  const Box& box = state.box;
+  const Vec3 length = box.length;
+  const double tilt = box.tilt_xy;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
-    const double reach = state.shapes[bodies.shape[b]].bounding_radius;
-    const double moved = (unwrapped_position(state.box, bodies, b) - built_unwrapped_[b]).norm() +
-                         rotation_displacement_bound(bodies.orientation[b], built_orientation_[b], reach);
-    largest = std::max(largest, moved);
+    const Shape& shape = state.shapes[bodies.shape[b]];
+    const Eigen::Vector3i& n = bodies.image[b];
+    const Vec3& x = bodies.position[b];
+    const Vec3 unwrapped(x.x() + (n.x() * length.x() + n.y() * tilt), x.y() + n.y() * length.y(),
+                         x.z() + n.z() * length.z());
+    const Vec3 moved = unwrapped - built_unwrapped_[b];
+    if (shape.orientation_free) {
+      largest_free_squared = std::max(largest_free_squared, moved.squaredNorm());
+    } else {
+      largest = std::max(largest, moved.norm() + rotation_displacement_bound(bodies.orientation[b],
+                                                                              built_orientation_[b],
+                                                                              shape.bounding_radius));
+    }
   }
+  largest = std::max(largest, std::sqrt(largest_free_squared));
   const double box_change = (state.box.length - built_length_).cwiseAbs().maxCoeff() +
                             std::abs(state.box.tilt_xy - built_tilt_);
   return 2.0 * largest + box_change > skin_;

@@ -21,6 +21,8 @@ void SphereFrames::layout(const SystemState& state) {
     if (shape.orientation_free) update_offsets(state, b, first[b], first[b + 1]);
   }
   angular_velocity.resize(bodies.size());
+  all_orientation_free = std::all_of(bodies.shape.begin(), bodies.shape.end(),
+                                     [&](int s) { return state.shapes[s].orientation_free; });
 }
 
 namespace {
@@ -61,6 +63,11 @@ void SphereFrames::update_offsets(const SystemState& state, std::size_t b, int b
 void SphereFrames::update_listed(const SystemState& state, std::size_t begin_body, std::size_t end_body,
                                  const std::vector<int>& spheres) {
   const Bodies& bodies = state.bodies;
+  if (all_orientation_free) {  // (angular_velocity_of for an isotropic shape)
+    for (std::size_t b = begin_body; b < end_body; ++b)
+      angular_velocity[b] = bodies.angular_momentum[b] / state.shapes[bodies.shape[b]].inertia().x();
+    return;
+  }
   const bool walls = !state.walls.empty();
   auto it = std::lower_bound(spheres.begin(), spheres.end(), first[begin_body]);
   for (std::size_t b = begin_body; b < end_body; ++b) {

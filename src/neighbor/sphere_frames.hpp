@@ -19,6 +19,9 @@ struct SphereFrames {
   std::vector<int> sphere_in_shape;   ///< per global contact sphere: its index in the shape
   std::vector<SphereOffset> offset;   ///< per global contact sphere: R(q) d (space frame) and r
   std::vector<Vec3> angular_velocity; ///< per body: space-frame omega = R I^-1 R^T L
+  /// Every body's shape is Shape::orientation_free (set by layout()): no offset ever changes,
+  /// and an update is only the angular velocities L / I.
+  bool all_orientation_free = false;
 
   /// Rebuilds the index arrays when the bodies or their shapes change.
   void layout(const SystemState& state);

@@ -1,0 +1,137 @@
+// The per-body loops of a step against their definitions: the kick (v += h F / m per shape,
+// however many shapes), the wrap into the box (positions inside, images counted, the unwrapped
+// position and the Lees-Edwards velocity kept), and the rebuild test of centred spheres (a
+// rebuild exactly when twice the largest displacement passes the skin).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "boundary/periodic.hpp"
+#include "dynamics/integrator.hpp"
+#include "geometry/shape.hpp"
+#include "neighbor/contact_list.hpp"
+#include "neighbor/sphere_frames.hpp"
+
+using namespace superdem;
+
+namespace {
+
+/// n bodies on `shapes` spheres of radius 0.5 to 1, at random in a periodic cube.
+SystemState random_spheres(int n, int shapes, double length, unsigned seed) {
+  SystemState s;
+  for (int k = 0; k < shapes; ++k) s.shapes.push_back(make_sphere_shape("r" + std::to_string(k), 0.5 + 0.5 * k / shapes));
+  s.box.length = Vec3::Constant(length);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, length);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int k = 0; k < n; ++k)
+    s.bodies.add(k + 1, k % shapes, Vec3(u(rng), u(rng), u(rng)), Quat::Identity(), Vec3(g(rng), g(rng), g(rng)),
+                 Vec3(g(rng), g(rng), g(rng)));
+  for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+    s.bodies.force[b] = Vec3(g(rng), g(rng), g(rng));
+    s.bodies.torque[b] = Vec3(g(rng), g(rng), g(rng));
+  }
+  return s;
+}
+
+Vec3 unwrapped(const Box& box, const Bodies& bodies, std::size_t b) {
+  const Eigen::Vector3i& n = bodies.image[b];
+  return bodies.position[b] + Vec3(n.x() * box.length.x() + n.y() * box.tilt_xy, n.y() * box.length.y(),
+                                   n.z() * box.length.z());
+}
+
+}  // namespace
+
+TEST(PerBodyLoops, TheKickIsHForceOverMassForEveryShape) {
+  // 20 shapes: more than the kick's table on the stack holds.
+  for (int shapes : {1, 3, 20}) {
+    SystemState s = random_spheres(200, shapes, 10.0, 3);
+    const Bodies before = s.bodies;
+    const double h = 0.37e-4;
+    kick(s.bodies, s.shapes, h);
+    for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+      const double m = s.shapes[s.bodies.shape[b]].mass();
+      const Vec3 dv = s.bodies.velocity[b] - before.velocity[b];
+      EXPECT_NEAR((dv - h / m * before.force[b]).norm(), 0.0, 1e-15) << shapes << " shapes, body " << b;
+      EXPECT_EQ(s.bodies.angular_momentum[b], before.angular_momentum[b] + h * before.torque[b]);
+    }
+  }
+}
+
+TEST(PerBodyLoops, WrappingKeepsTheUnwrappedPositionAndTheImageVelocity) {
+  SystemState s = random_spheres(300, 1, 10.0, 5);
+  s.box.lo = Vec3(-2.0, 1.0, 0.5);
+  s.box.tilt_xy = 2.3;
+  s.box.tilt_xy_rate = 0.7;
+  std::mt19937_64 rng(9);
+  std::uniform_int_distribution<int> lattice(-3, 3);
+  std::vector<Vec3> start, velocity;
+  for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+    Vec3& x = s.bodies.position[b];
+    x += s.box.lo;
+    if (b % 3 == 0) {  // a third of the bodies inside; the others up to three boxes away
+      start.push_back(x);
+      velocity.push_back(s.bodies.velocity[b]);
+      continue;
+    }
+    const int nx = lattice(rng), ny = lattice(rng), nz = lattice(rng);
+    x += Vec3(nx * 10.0 + ny * 2.3, ny * 10.0, nz * 10.0);
+    start.push_back(x);
+    velocity.push_back(s.bodies.velocity[b]);
+  }
+  wrap_into_box(s.box, s.bodies);
+  int moved = 0;
+  for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+    const Vec3& x = s.bodies.position[b];
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(x(a), s.box.lo(a)) << "body " << b;
+      EXPECT_LT(x(a), s.box.lo(a) + s.box.length(a)) << "body " << b;
+    }
+    EXPECT_NEAR((unwrapped(s.box, s.bodies, b) - start[b]).norm(), 0.0, 1e-12) << "body " << b;
+    // Each +y image moves at tilt_xy_rate in x: the velocity drops by it per image counted.
+    const Vec3 expected = velocity[b] - Vec3(s.bodies.image[b].y() * s.box.tilt_xy_rate, 0.0, 0.0);
+    EXPECT_NEAR((s.bodies.velocity[b] - expected).norm(), 0.0, 1e-14) << "body " << b;
+    moved += s.bodies.image[b] != Eigen::Vector3i::Zero();
+  }
+  EXPECT_GT(moved, 150);
+  // A body exactly on the upper face belongs to the next image; on the lower one it stays.
+  SystemState edge = random_spheres(2, 1, 10.0, 7);
+  edge.box.lo = Vec3::Zero();
+  edge.bodies.position[0] = Vec3(10.0, 5.0, 5.0);
+  edge.bodies.position[1] = Vec3(0.0, 5.0, 0.0);
+  wrap_into_box(edge.box, edge.bodies);
+  EXPECT_EQ(edge.bodies.position[0], Vec3(0.0, 5.0, 5.0));
+  EXPECT_EQ(edge.bodies.image[0], Eigen::Vector3i(1, 0, 0));
+  EXPECT_EQ(edge.bodies.position[1], Vec3(0.0, 5.0, 0.0));
+  EXPECT_EQ(edge.bodies.image[1], Eigen::Vector3i::Zero());
+}
+
+TEST(PerBodyLoops, CentredSpheresAskForARebuildWhenTwiceTheLargestMovePassesTheSkin) {
+  const double skin = 0.1;
+  for (bool across : {false, true}) {
+    SystemState s = random_spheres(100, 2, 12.0, 11);
+    SphereFrames frames;
+    frames.layout(s);
+    frames.update(s);
+    ContactList list(skin);
+    list.build(s, frames, -1);
+    ASSERT_FALSE(list.needs_rebuild(s));
+    // Body 7 moves along a diagonal, across the periodic boundary in the second round (the
+    // list must count the unwrapped move, not the wrapped jump of a box length).
+    Vec3& x = s.bodies.position[7];
+    const Vec3 direction = Vec3(1.0, -2.0, 2.0) / 3.0;
+    if (across) x = Vec3(11.99, 0.01, 11.99);
+    const Vec3 origin = x;
+    list.build(s, frames, -1);
+    for (double move : {0.0499, 0.0501}) {
+      x = origin + move * direction;
+      wrap_into_box(s.box, s.bodies);
+      EXPECT_EQ(list.needs_rebuild(s), move > 0.5 * skin) << "move " << move << (across ? " across" : "");
+      if (across) {
+        EXPECT_NE(s.bodies.image[7], Eigen::Vector3i::Zero());
+        x = origin;  // (and back, with the image counters undone)
+        s.bodies.image[7].setZero();
+      }
+    }
+  }
+}
