@@ -34,6 +34,10 @@ struct Scene {
   bool rigid;
   double erate;            ///< homogeneous shear rate (0: as is)
   std::int64_t steps;      ///< steps per timed run (LAMMPS' own counts, scaled by --scale)
+  /// superdem's skin for the scene, its best of 0.02, 0.03, 0.05, 0.07 (tests/perf/
+  /// bench_2026-12-21_spheres.txt): the clumps' lists are long, so the thinnest; the sheared
+  /// spheres rebuild every 30 steps at 0.02 and gain 40% at 0.05.
+  double skin = 0.02;
 };
 
 const std::vector<Scene> scenes = {
@@ -43,7 +47,7 @@ const std::vector<Scene> scenes = {
     {"spheres-dense", "bodies_spheres.dense.txt", "superball_s2.txt", "bench_dense/in.dense", "bench_dense/data.spheres.dense", false, 0, 5000},
     {"s3-dense", "bodies_s3.dense.txt", "superball_s3.txt", "bench_dense/in.dense", "bench_dense/data.s3.dense", true, 0, 1000},
     {"s6-dense", "bodies_s6.dense.txt", "superball_s6.txt", "bench_dense/in.dense", "bench_dense/data.s6.dense", true, 0, 1000},
-    {"spheres-shear", "bodies_spheres.dense.txt", "superball_s2.txt", "bench_dense/in.dense", "bench_dense/data.spheres.dense", false, 0.1, 5000},
+    {"spheres-shear", "bodies_spheres.dense.txt", "superball_s2.txt", "bench_dense/in.dense", "bench_dense/data.spheres.dense", false, 0.1, 5000, 0.05},
     {"s3-shear", "bodies_s3.dense.txt", "superball_s3.txt", "bench_dense/in.dense", "bench_dense/data.s3.dense", true, 0.1, 1000},
     {"s6-shear", "bodies_s6.dense.txt", "superball_s6.txt", "bench_dense/in.dense", "bench_dense/data.s6.dense", true, 0.1, 1000},
 };
@@ -186,14 +190,15 @@ int bench_command(int argc, char** argv) {
   std::string anchors = std::string(SUPERDEM_SOURCE_DIR) + "/../shared/anchors/lammps";
   std::vector<std::string> only;
   int repeats = 3;
-  double scale = 1.0, skin = 0.02, lammps_skin = 0.2;
+  double scale = 1.0, skin = 0.0, lammps_skin = 0.2;
   bool no_lammps = false;
   std::string json_out;
   app.add_option("--anchors", anchors, "the anchors folder (decks, states, clumps)");
   app.add_option("--scene", only, "run only these scenes");
   app.add_option("--repeats", repeats, "timed repeats per scene (the median is reported)")->check(CLI::Range(1, 99));
   app.add_option("--scale", scale, "multiply every scene's step count")->check(CLI::Range(1e-3, 1e3));
-  app.add_option("--skin", skin, "superdem's Verlet skin")->check(CLI::Range(1e-4, 2.0));
+  app.add_option("--skin", skin, "superdem's Verlet skin for every scene (default: each scene's own)")
+      ->check(CLI::Range(1e-4, 2.0));
   bool skin_scan = false;
   app.add_option("--lammps-skin", lammps_skin, "LAMMPS' neighbour skin")->check(CLI::Range(1e-3, 2.0));
   app.add_flag("--lammps-skin-scan", skin_scan,
@@ -212,10 +217,11 @@ int bench_command(int argc, char** argv) {
   const bool lammps = !no_lammps && have_lammps();
   const std::filesystem::path work = std::filesystem::temp_directory_path() / fmt::format("superdem-bench-{}", getpid());
   if (lammps) std::filesystem::create_directories(work);
-  fmt::print("# superdem {} bench: mu 0.5, dt 1e-4, skin {} (LAMMPS {}), medians of {}{}\n", code_version(), skin,
-             lammps_skin, repeats, lammps ? "" : " (LAMMPS not run)");
-  fmt::print("{:<15} {:>7} {:>7} {:>11} {:>13} {:>12} {:>11} {:>9} {:>9} {:>11} {:>11} {:>10} {:>6}\n", "scene", "bodies", "steps",
-             "steps/s", "sphere-st/s", "body-st/s", "LAMMPS st/s", "ratio", "L 2rk", "contacts", "KE end/start", "candidates", "builds");
+  fmt::print("# superdem {} bench: mu 0.5, dt 1e-4, skin {} (LAMMPS {}), medians of {}{}\n", code_version(),
+             skin > 0 ? fmt::format("{:g}", skin) : "per scene", lammps_skin, repeats, lammps ? "" : " (LAMMPS not run)");
+  fmt::print("{:<15} {:>7} {:>7} {:>11} {:>13} {:>12} {:>11} {:>9} {:>9} {:>11} {:>11} {:>10} {:>6} {:>5}\n", "scene", "bodies", "steps",
+             "steps/s", "sphere-st/s", "body-st/s", "LAMMPS st/s", "ratio", "L 2rk", "contacts", "KE end/start", "candidates", "builds",
+             "skin");
   nlohmann::json table = nlohmann::json::array();
   for (const Scene& sc : scenes) {
     if (!only.empty() && std::find(only.begin(), only.end(), sc.name) == only.end()) continue;
@@ -223,6 +229,7 @@ int bench_command(int argc, char** argv) {
     const std::size_t bodies = probe.bodies.size();
     const std::size_t spheres = bodies * probe.shapes[0].spheres.size();
     const std::int64_t steps = std::max<std::int64_t>(10, std::llround(sc.steps * scale));
+    const double scene_skin = skin > 0 ? skin : sc.skin;
     // Repeats interleave the codes (superdem, then LAMMPS at each skin on 1 and 2 ranks), so
     // that the shared machine's load drifts over all of them alike.
     std::vector<double> skins = {lammps_skin};
@@ -233,7 +240,7 @@ int bench_command(int argc, char** argv) {
     std::vector<std::vector<double>> l1(skins.size()), l2(skins.size());
     Timing last;
     for (int r = 0; r < repeats; ++r) {
-      last = run_superdem(sc, anchors, steps, skin);
+      last = run_superdem(sc, anchors, steps, scene_skin);
       rates.push_back(last.steps_per_second);
       if (!lammps) continue;
       for (std::size_t k = 0; k < skins.size(); ++k) {
@@ -245,12 +252,12 @@ int bench_command(int argc, char** argv) {
     std::vector<double> m1(skins.size(), 0.0), m2(skins.size(), 0.0);
     for (std::size_t k = 0; k < skins.size() && lammps; ++k) m1[k] = median(l1[k]), m2[k] = median(l2[k]);
     const double theirs = m1[0], theirs2 = m2[0];
-    fmt::print("{:<15} {:>7} {:>7} {:>11.4g} {:>13.4g} {:>12.4g} {:>11.4g} {:>9} {:>9.4g} {:>5}/{:<5} {:>11.5f} {:>10} {:>6}\n",
+    fmt::print("{:<15} {:>7} {:>7} {:>11.4g} {:>13.4g} {:>12.4g} {:>11.4g} {:>9} {:>9.4g} {:>5}/{:<5} {:>11.5f} {:>10} {:>6} {:>5g}\n",
                sc.name, bodies, steps, ours, ours * spheres, ours * bodies, theirs,
                theirs > 0 ? fmt::format("{:.2f}", ours / theirs) : "-", theirs2, last.contacts_start,
-               last.contacts_end, last.ke_end / std::max(last.ke_start, 1e-300), last.candidates, last.builds);
+               last.contacts_end, last.ke_end / std::max(last.ke_start, 1e-300), last.candidates, last.builds, scene_skin);
     nlohmann::json row = {{"scene", sc.name}, {"bodies", bodies}, {"spheres", spheres}, {"steps", steps},
-                          {"steps_per_second", ours}, {"sphere_steps_per_second", ours * spheres},
+                          {"steps_per_second", ours}, {"sphere_steps_per_second", ours * spheres}, {"skin", scene_skin},
                           {"lammps_skin", lammps_skin},
                           {"lammps_steps_per_second_1rank", theirs}, {"lammps_steps_per_second_2ranks", theirs2},
                           {"ratio_1rank", theirs > 0 ? ours / theirs : 0.0}, {"contacts_start", last.contacts_start},
