@@ -41,10 +41,13 @@ struct Scene {
   std::string builder_clump;  ///< clumps/<stem>.txt in place of the anchor clump (ideal s = 6 mass)
 };
 
-// The bench's scenes (src/cli/bench_command.cpp) that can be split in two, and the s = 6 dense
+// The bench's scenes (src/cli/bench_command.cpp) that can be split in two (the single spheres
+// since 2026-12-21: issue 10 asks for both rank counts on every scene), and the s = 6 dense
 // packing with the builder's 60-sphere clump in place of the 229-sphere one (same poses), for
 // the model's smaller-clump column. LAMMPS has no deck for the last.
 const std::vector<Scene> scenes = {
+    {"spheres-dilute", "bodies_spheres.eq.txt", "superball_s2.txt", "bench/in.bench", "bench/data.spheres.eq", false, 20000, ""},
+    {"spheres-dense", "bodies_spheres.dense.txt", "superball_s2.txt", "bench_dense/in.dense", "bench_dense/data.spheres.dense", false, 5000, ""},
     {"s3-dilute", "bodies_s3.eq.txt", "superball_s3.txt", "bench/in.bench", "bench/data.s3.eq", true, 3000, ""},
     {"s3-dense", "bodies_s3.dense.txt", "superball_s3.txt", "bench_dense/in.dense", "bench_dense/data.s3.dense", true, 1000, ""},
     {"s6-dense", "bodies_s6.dense.txt", "superball_s6.txt", "bench_dense/in.dense", "bench_dense/data.s6.dense", true, 1000, ""},
