@@ -280,8 +280,11 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
         const Vec3 from_other = Vec3(o.x, o.y, o.z) - centre_to_other;
         const double ball = other.bounding_radius + o.radius + skin_;
         if (from_other.squaredNorm() >= ball * ball) continue;
+        // The box test is in the other body's frame, which its turn moves under this sphere:
+        // by up to its bound (needs_rebuild) times (R + r) / R, R its bounding radius, at the
+        // distance R + r where this sphere would touch it; hence the margin r / R beyond the skin.
         const Vec3 y = to_other * from_other;
-        const Vec3 limit = other.half_extent + Vec3::Constant(o.radius + skin_);
+        const Vec3 limit = other.half_extent + Vec3::Constant(o.radius + skin_ * (1.0 + o.radius / other.bounding_radius));
         if ((y.cwiseAbs().array() < limit.array()).all()) kept.push_back(k);
       }
     };
@@ -339,31 +342,39 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
 bool ContactList::needs_rebuild(const SystemState& state) const {
   const Bodies& bodies = state.bodies;
   if (built_unwrapped_.size() != bodies.size()) return true;
-  // A centred sphere's turn moves none of its surface (Shape::orientation_free): its bound is its
-  // displacement, whose largest square is taken and rooted once.
-  double largest = 0.0, largest_free_squared = 0.0;
+  // Each body's bound: its centre's move plus its turn's sweep at its bounding radius; a pair
+  // closes by at most the sum of its two bodies' bounds, so the two largest bounds of different
+  // bodies decide. A centred sphere's turn moves none of its surface (Shape::orientation_free):
+  // its bound is its displacement.
+  double first = 0.0, second = 0.0;
   const Box& box = state.box;
   const Vec3 length = box.length;
   const double tilt = box.tilt_xy;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
-    const Shape& shape = state.shapes[bodies.shape[b]];
+    const int shape = bodies.shape[b];
     const Eigen::Vector3i& n = bodies.image[b];
     const Vec3& x = bodies.position[b];
     const Vec3 unwrapped(x.x() + (n.x() * length.x() + n.y() * tilt), x.y() + n.y() * length.y(),
                          x.z() + n.z() * length.z());
-    const Vec3 moved = unwrapped - built_unwrapped_[b];
-    if (shape.orientation_free) {
-      largest_free_squared = std::max(largest_free_squared, moved.squaredNorm());
+    const double squared = (unwrapped - built_unwrapped_[b]).squaredNorm();
+    double moved;
+    if (state.shapes[shape].orientation_free) {
+      if (squared <= second * second) continue;  // (most spheres: no root)
+      moved = std::sqrt(squared);
     } else {
-      largest = std::max(largest, moved.norm() + rotation_displacement_bound(bodies.orientation[b],
-                                                                              built_orientation_[b],
-                                                                              shape.bounding_radius));
+      moved = std::sqrt(squared) + rotation_displacement_bound(bodies.orientation[b], built_orientation_[b],
+                                                               state.shapes[shape].bounding_radius);
+    }
+    if (moved > first) {
+      second = first;
+      first = moved;
+    } else if (moved > second) {
+      second = moved;
     }
   }
-  largest = std::max(largest, std::sqrt(largest_free_squared));
   const double box_change = (state.box.length - built_length_).cwiseAbs().maxCoeff() +
                             std::abs(state.box.tilt_xy - built_tilt_);
-  return 2.0 * largest + box_change > skin_;
+  return first + second + box_change > skin_;
 }
 
 std::vector<ContactSpring> ContactList::touching_springs(const SystemState& state, const SphereFrames& frames,

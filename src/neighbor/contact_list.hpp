@@ -7,8 +7,13 @@
 ///     whose box is tight).
 ///
 /// Guarantee: between rebuilds, every sphere pair that touches is in the list, as long as
-/// needs_rebuild() is honoured: it fires when twice the largest displacement of any sphere
-/// since the build, plus the change of the box lengths and tilt, exceeds the skin.
+/// needs_rebuild() is honoured: it fires when the two largest displacement bounds of different
+/// bodies since the build, plus the change of the box lengths and tilt, exceed the skin. A
+/// body's bound is its centre's displacement plus, unless it is a centred sphere, its turn's
+/// sweep at its bounding radius R. The culls test another body's sphere (radius r) in this
+/// body's frame, which the turn moves under it by up to (R + r) / R of that sweep where it
+/// would touch: their box margin is the skin times 1 + r / R (until 2026-12-21 it was the skin,
+/// short by r / R of this body's bound, up to 0.7 of it for the s = 6 clumps' central sphere).
 ///
 /// Order: in a body pair, i is the body with the smaller global id; body pairs are sorted by
 /// (id_i, id_j) and candidates by (body pair, sphere a, sphere b). Forces are accumulated in

@@ -337,13 +337,16 @@ void DistributedSimulation::mark_built() {
 }
 
 double DistributedSimulation::largest_displacement() const {
-  // ContactList::needs_rebuild's measure, over the owned bodies.
+  // ContactList::needs_rebuild's bound per body, over the owned bodies; the vote takes twice the
+  // largest (one number per rank travels with the refresh), where the serial list takes the two
+  // largest: more rebuilds, the same forces.
   const Bodies& bodies = state_.bodies;
   double largest = 0.0;
   for (std::size_t b = 0; b < owned_; ++b) {
-    const double reach = state_.shapes[bodies.shape[b]].bounding_radius;
-    const double moved = (unwrapped(state_.box, bodies, b) - built_unwrapped_[b]).norm() +
-                         rotation_displacement_bound(bodies.orientation[b], built_orientation_[b], reach);
+    const Shape& shape = state_.shapes[bodies.shape[b]];
+    double moved = (unwrapped(state_.box, bodies, b) - built_unwrapped_[b]).norm();
+    if (!shape.orientation_free)
+      moved += rotation_displacement_bound(bodies.orientation[b], built_orientation_[b], shape.bounding_radius);
     largest = std::max(largest, moved);
   }
   return largest;

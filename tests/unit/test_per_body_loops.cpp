@@ -1,7 +1,7 @@
 // The per-body loops of a step against their definitions: the kick (v += h F / m per shape,
 // however many shapes), the wrap into the box (positions inside, images counted, the unwrapped
 // position and the Lees-Edwards velocity kept), and the rebuild test of centred spheres (a
-// rebuild exactly when twice the largest displacement passes the skin).
+// rebuild exactly when the two largest displacements together pass the skin).
 #include <gtest/gtest.h>
 
 #include <random>
@@ -106,31 +106,32 @@ TEST(PerBodyLoops, WrappingKeepsTheUnwrappedPositionAndTheImageVelocity) {
   EXPECT_EQ(edge.bodies.image[1], Eigen::Vector3i::Zero());
 }
 
-TEST(PerBodyLoops, CentredSpheresAskForARebuildWhenTwiceTheLargestMovePassesTheSkin) {
+TEST(PerBodyLoops, CentredSpheresAskForARebuildWhenTheTwoLargestMovesPassTheSkin) {
   const double skin = 0.1;
   for (bool across : {false, true}) {
-    SystemState s = random_spheres(100, 2, 12.0, 11);
-    SphereFrames frames;
-    frames.layout(s);
-    frames.update(s);
-    ContactList list(skin);
-    list.build(s, frames, -1);
-    ASSERT_FALSE(list.needs_rebuild(s));
-    // Body 7 moves along a diagonal, across the periodic boundary in the second round (the
-    // list must count the unwrapped move, not the wrapped jump of a box length).
-    Vec3& x = s.bodies.position[7];
-    const Vec3 direction = Vec3(1.0, -2.0, 2.0) / 3.0;
-    if (across) x = Vec3(11.99, 0.01, 11.99);
-    const Vec3 origin = x;
-    list.build(s, frames, -1);
-    for (double move : {0.0499, 0.0501}) {
-      x = origin + move * direction;
-      wrap_into_box(s.box, s.bodies);
-      EXPECT_EQ(list.needs_rebuild(s), move > 0.5 * skin) << "move " << move << (across ? " across" : "");
-      if (across) {
-        EXPECT_NE(s.bodies.image[7], Eigen::Vector3i::Zero());
-        x = origin;  // (and back, with the image counters undone)
-        s.bodies.image[7].setZero();
+    for (int movers : {1, 2}) {
+      SystemState s = random_spheres(100, 2, 12.0, 11);
+      SphereFrames frames;
+      frames.layout(s);
+      frames.update(s);
+      ContactList list(skin);
+      // Bodies 7 (and 8) move along a diagonal, across the periodic boundary in the second
+      // round (the list must count the unwrapped move, not the wrapped jump of a box length).
+      const Vec3 direction = Vec3(1.0, -2.0, 2.0) / 3.0;
+      if (across) s.bodies.position[7] = Vec3(11.99, 0.01, 11.99), s.bodies.position[8] = Vec3(0.01, 11.99, 0.01);
+      const Bodies start = s.bodies;
+      list.build(s, frames, -1);
+      ASSERT_FALSE(list.needs_rebuild(s));
+      // One body alone may move the whole skin; two together half of it each.
+      const double limit = skin / movers;
+      for (double move : {0.999 * limit, 1.001 * limit}) {
+        s.bodies = start;
+        s.bodies.position[7] += move * direction;
+        if (movers == 2) s.bodies.position[8] -= move * direction;
+        wrap_into_box(s.box, s.bodies);
+        if (across) EXPECT_NE(s.bodies.image[7], Eigen::Vector3i::Zero());
+        EXPECT_EQ(list.needs_rebuild(s), move > limit)
+            << movers << " moving " << move << (across ? " across" : "");
       }
     }
   }
