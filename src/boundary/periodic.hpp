@@ -53,6 +53,17 @@ inline Vec3 minimum_image(const Box& box, const Vec3& d) { return PeriodicImages
 
 inline double y_image_shift(const Box& box, const Vec3& d) { return PeriodicImages(box).y_image_shift(d); }
 
+/// A body's centre with its periodic wraps undone (image counters times the box, the tilt with
+/// each +y image): what moved since an earlier unwrapped position.
+inline Vec3 unwrapped_position(const Box& box, const Bodies& bodies, std::size_t b) {
+  const Eigen::Vector3i& n = bodies.image[b];
+  Vec3 x = bodies.position[b];
+  x.x() += n.x() * box.length.x() + n.y() * box.tilt_xy;
+  x.y() += n.y() * box.length.y();
+  x.z() += n.z() * box.length.z();
+  return x;
+}
+
 /// Wraps body centres back into the box; updates the image counters. With a tilt, a body that
 /// crosses y also gets the velocity jump of its new image (Lees-Edwards). Every body, or the
 /// first `count` slots (the parallel engine's owned bodies).

@@ -13,15 +13,6 @@ namespace superdem {
 
 namespace {
 
-Vec3 unwrapped_position(const Box& box, const Bodies& bodies, std::size_t b) {
-  const Eigen::Vector3i& n = bodies.image[b];
-  Vec3 x = bodies.position[b];
-  x.x() += n.x() * box.length.x() + n.y() * box.tilt_xy;
-  x.y() += n.y() * box.length.y();
-  x.z() += n.z() * box.length.z();
-  return x;
-}
-
 /// Key of a sphere pair by global identities, for carrying springs across rebuilds.
 struct SpringKey {
   std::int64_t body_i, body_j;
@@ -342,29 +333,14 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
 bool ContactList::needs_rebuild(const SystemState& state) const {
   const Bodies& bodies = state.bodies;
   if (built_unwrapped_.size() != bodies.size()) return true;
-  // Each body's bound: its centre's move plus its turn's sweep at its bounding radius; a pair
-  // closes by at most the sum of its two bodies' bounds, so the two largest bounds of different
-  // bodies decide. A centred sphere's turn moves none of its surface (Shape::orientation_free):
-  // its bound is its displacement.
+  // A pair closes by at most the sum of its two bodies' bounds (move_bound), so the two largest
+  // bounds of different bodies decide.
   double first = 0.0, second = 0.0;
-  const Box& box = state.box;
-  const Vec3 length = box.length;
-  const double tilt = box.tilt_xy;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
-    const int shape = bodies.shape[b];
-    const Eigen::Vector3i& n = bodies.image[b];
-    const Vec3& x = bodies.position[b];
-    const Vec3 unwrapped(x.x() + (n.x() * length.x() + n.y() * tilt), x.y() + n.y() * length.y(),
-                         x.z() + n.z() * length.z());
-    const double squared = (unwrapped - built_unwrapped_[b]).squaredNorm();
-    double moved;
-    if (state.shapes[shape].orientation_free) {
-      if (squared <= second * second) continue;  // (most spheres: no root)
-      moved = std::sqrt(squared);
-    } else {
-      moved = std::sqrt(squared) + rotation_displacement_bound(bodies.orientation[b], built_orientation_[b],
-                                                               state.shapes[shape].bounding_radius);
-    }
+    const Shape& shape = state.shapes[bodies.shape[b]];
+    const double squared = (unwrapped_position(state.box, bodies, b) - built_unwrapped_[b]).squaredNorm();
+    if (shape.orientation_free && squared <= second * second) continue;  // (most spheres: no root)
+    const double moved = move_bound(shape, std::sqrt(squared), bodies.orientation[b], built_orientation_[b]);
     if (moved > first) {
       second = first;
       first = moved;

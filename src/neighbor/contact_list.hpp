@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "math/quaternion.hpp"
 #include "neighbor/sphere_frames.hpp"
 #include "state/system_state.hpp"
 
@@ -36,6 +37,14 @@ struct BodyPair {
   int i, j;          ///< body slots, id[i] < id[j]
   double m_eff;      ///< effective mass of the two bodies
 };
+
+/// How far any contact sphere of a body can have moved since the list was built, given its
+/// centre's move: plus its turn's sweep at its bounding radius, unless it is a centred sphere
+/// (Shape::orientation_free), whose turn moves none of its surface.
+inline double move_bound(const Shape& shape, double centre_move, const Quat& orientation, const Quat& built) {
+  if (shape.orientation_free) return centre_move;
+  return centre_move + rotation_displacement_bound(orientation, built, shape.bounding_radius);
+}
 
 class ContactList {
  public:

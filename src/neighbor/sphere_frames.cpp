@@ -63,9 +63,10 @@ void SphereFrames::update_offsets(const SystemState& state, std::size_t b, int b
 void SphereFrames::update_listed(const SystemState& state, std::size_t begin_body, std::size_t end_body,
                                  const std::vector<int>& spheres) {
   const Bodies& bodies = state.bodies;
-  if (all_orientation_free) {  // (angular_velocity_of for an isotropic shape)
+  if (all_orientation_free) {  // no offset to move: the angular velocities only
     for (std::size_t b = begin_body; b < end_body; ++b)
-      angular_velocity[b] = bodies.angular_momentum[b] / state.shapes[bodies.shape[b]].inertia().x();
+      angular_velocity[b] =
+          angular_velocity_of(state.shapes[bodies.shape[b]], bodies.orientation[b], bodies.angular_momentum[b]);
     return;
   }
   const bool walls = !state.walls.empty();

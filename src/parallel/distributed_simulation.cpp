@@ -119,14 +119,6 @@ double seconds_since(std::chrono::steady_clock::time_point& mark) {
   return s;
 }
 
-Vec3 unwrapped(const Box& box, const Bodies& bodies, std::size_t b) {
-  const Eigen::Vector3i& n = bodies.image[b];
-  Vec3 x = bodies.position[b];
-  x.x() += n.x() * box.length.x() + n.y() * box.tilt_xy;
-  x.y() += n.y() * box.length.y();
-  x.z() += n.z() * box.length.z();
-  return x;
-}
 
 }  // namespace
 
@@ -331,23 +323,21 @@ void DistributedSimulation::mark_built() {
   const Bodies& bodies = state_.bodies;
   built_unwrapped_.resize(owned_);
   built_orientation_.assign(bodies.orientation.begin(), bodies.orientation.begin() + static_cast<std::ptrdiff_t>(owned_));
-  for (std::size_t b = 0; b < owned_; ++b) built_unwrapped_[b] = unwrapped(state_.box, bodies, b);
+  for (std::size_t b = 0; b < owned_; ++b) built_unwrapped_[b] = unwrapped_position(state_.box, bodies, b);
   built_length_ = state_.box.length;
   built_tilt_ = state_.box.tilt_xy;
 }
 
 double DistributedSimulation::largest_displacement() const {
-  // ContactList::needs_rebuild's bound per body, over the owned bodies; the vote takes twice the
+  // ContactList's bound per body (move_bound), over the owned bodies; the vote takes twice the
   // largest (one number per rank travels with the refresh), where the serial list takes the two
   // largest: more rebuilds, the same forces.
   const Bodies& bodies = state_.bodies;
   double largest = 0.0;
   for (std::size_t b = 0; b < owned_; ++b) {
-    const Shape& shape = state_.shapes[bodies.shape[b]];
-    double moved = (unwrapped(state_.box, bodies, b) - built_unwrapped_[b]).norm();
-    if (!shape.orientation_free)
-      moved += rotation_displacement_bound(bodies.orientation[b], built_orientation_[b], shape.bounding_radius);
-    largest = std::max(largest, moved);
+    const double centre_move = (unwrapped_position(state_.box, bodies, b) - built_unwrapped_[b]).norm();
+    largest = std::max(largest, move_bound(state_.shapes[bodies.shape[b]], centre_move, bodies.orientation[b],
+                                           built_orientation_[b]));
   }
   return largest;
 }
