@@ -112,6 +112,7 @@ Shape make_shape(std::string name, const SphereList& spheres, double mass,
     shape.bounding_radius = std::max(shape.bounding_radius, s.centre.norm() + s.radius);
     shape.half_extent = shape.half_extent.cwiseMax(s.centre.cwiseAbs() + Vec3::Constant(s.radius));
   }
+  shape.groups = make_sphere_groups(shape.spheres, shape.contact_spheres);
   return shape;
 }
 

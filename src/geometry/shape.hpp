@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "geometry/sphere.hpp"
+#include "geometry/sphere_groups.hpp"
 #include "math/vec.hpp"
 
 namespace superdem {
@@ -37,6 +38,8 @@ struct Shape {
   /// One sphere at the centre with isotropic inertia: its orientation never affects a contact
   /// or an energy, so the integrator does not advance it (it stays as given).
   bool orientation_free = false;
+  /// The contact spheres in spatial groups with bounding balls (the neighbour list's culls).
+  SphereGroups groups;
 
   double mass() const { return mass_properties.mass; }
   const Vec3& inertia() const { return mass_properties.principal_moments; }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <tuple>
 
 #include "boundary/periodic.hpp"
@@ -245,8 +247,102 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
   sphere_a.clear();
   sphere_b.clear();
   pair_of.clear();
-  std::vector<int> near_i, near_j;
   const PeriodicImages images(state.box);
+  // Cull: the spheres of `body` that come within the skin of the other body's body-frame box.
+  // Two necessary conditions for a sphere to have a candidate among the other's: within the
+  // skin of the other's bounding sphere, and of its body-frame box. Neither changes the
+  // candidates, only how many spheres reach the pair test. Both are evaluated in this body's
+  // frame, where its spheres are fixed columns (Shape::groups): first for each group, from its
+  // bounds (a ball and a box of its spheres), then for the spheres of the groups that pass,
+  // eight at a time without branches; the survivors are
+  // marked in contact-sphere order and compacted. The box test is in the other body's frame,
+  // which its turn moves under this sphere: by up to its bound (needs_rebuild) times (R + r) / R,
+  // R its bounding radius, at the distance R + r where this sphere would touch it; hence the
+  // margin r / R beyond the skin.
+  auto cull = [&](int body, const Quat& q_body, const Shape& self, const Quat& q_other, const Vec3& centre_to_other,
+                  const Shape& other, std::vector<int>& kept) {
+    kept.clear();
+    const int begin = frames.first[body], count = frames.first[body + 1] - begin;
+    if (count == 1) {  // one sphere: the pair test decides
+      kept.push_back(begin);
+      return;
+    }
+    const Mat3 rb = q_body.toRotationMatrix();
+    const Vec3 c = rb.transpose() * centre_to_other;                 // the other's centre, this frame
+    const Mat3 m = q_other.conjugate().toRotationMatrix() * rb;      // this frame -> the other's
+    const double m00 = m(0, 0), m01 = m(0, 1), m02 = m(0, 2), m10 = m(1, 0), m11 = m(1, 1), m12 = m(1, 2),
+                 m20 = m(2, 0), m21 = m(2, 1), m22 = m(2, 2);
+    const double cx = c.x(), cy = c.y(), cz = c.z();
+    const double ball0 = other.bounding_radius + skin_, grow = 1.0 + skin_ / other.bounding_radius;
+    const double hx = other.half_extent.x() + skin_, hy = other.half_extent.y() + skin_,
+                 hz = other.half_extent.z() + skin_;
+    // One verdict per sphere of a group (eight lanes): within reach of the other's ball and box.
+    auto test = [&](const double* __restrict x, const double* __restrict y, const double* __restrict z,
+                    const double* __restrict r, std::int64_t* __restrict out) {
+      for (int l = 0; l < sphere_group_width; ++l) {
+        const double fx = x[l] - cx, fy = y[l] - cy, fz = z[l] - cz;
+        const double ball = ball0 + r[l], limit = r[l] * grow;
+        const double yx = m00 * fx + m01 * fy + m02 * fz;
+        const double yy = m10 * fx + m11 * fy + m12 * fz;
+        const double yz = m20 * fx + m21 * fy + m22 * fz;
+        out[l] = (fx * fx + fy * fy + fz * fz < ball * ball) & (std::abs(yx) < hx + limit) &
+                 (std::abs(yy) < hy + limit) & (std::abs(yz) < hz + limit);
+      }
+    };
+    // The same for eight groups, from their bounds (geometry/sphere_groups.hpp): a sphere k of
+    // group g lies within radius_g - r_k of its centre G, so |c_k - c| < R + skin + r_k needs
+    // |G - c| < R + skin + radius_g; and its centre's image in the other's frame differs from
+    // G's along axis a by at most sum_b |M_ab| extent_b, with r_k grow <= largest_g grow.
+    const double a00 = std::abs(m00), a01 = std::abs(m01), a02 = std::abs(m02), a10 = std::abs(m10),
+                 a11 = std::abs(m11), a12 = std::abs(m12), a20 = std::abs(m20), a21 = std::abs(m21),
+                 a22 = std::abs(m22);
+    const SphereGroups& g = self.groups;
+    auto test_groups = [&](std::size_t g0, std::int64_t* __restrict out) {
+      const double *__restrict x = &g.gx[g0], *__restrict y = &g.gy[g0], *__restrict z = &g.gz[g0];
+      const double *__restrict ex = &g.ex[g0], *__restrict ey = &g.ey[g0], *__restrict ez = &g.ez[g0];
+      const double *__restrict rad = &g.radius[g0], *__restrict big = &g.largest[g0];
+      for (int l = 0; l < sphere_group_width; ++l) {
+        const double fx = x[l] - cx, fy = y[l] - cy, fz = z[l] - cz;
+        const double ball = ball0 + rad[l], limit = big[l] * grow;
+        const double yx = m00 * fx + m01 * fy + m02 * fz;
+        const double yy = m10 * fx + m11 * fy + m12 * fz;
+        const double yz = m20 * fx + m21 * fy + m22 * fz;
+        const double sx = a00 * ex[l] + a01 * ey[l] + a02 * ez[l];
+        const double sy = a10 * ex[l] + a11 * ey[l] + a12 * ez[l];
+        const double sz = a20 * ex[l] + a21 * ey[l] + a22 * ez[l];
+        out[l] = (fx * fx + fy * fy + fz * fz < ball * ball) & (std::abs(yx) < hx + limit + sx) &
+                 (std::abs(yy) < hy + limit + sy) & (std::abs(yz) < hz + limit + sz);
+      }
+    };
+    // Verdicts per contact sphere, in words of 8, and one more: the padding slots' (count).
+    const int padded = (count + 7) & ~7, marks = std::max(padded, count + 1);
+    if (cull_pass_.size() < static_cast<std::size_t>(marks)) cull_pass_.resize(marks);
+    unsigned char* pass = cull_pass_.data();
+    std::fill(pass, pass + marks, 0);
+    std::int64_t lanes[sphere_group_width], group_lanes[sphere_group_width];  // 64-bit: one vector width
+    for (std::size_t g0 = 0; g0 < g.gx.size(); g0 += sphere_group_width) {
+      test_groups(g0, group_lanes);
+      for (int l = 0; l < sphere_group_width; ++l) {
+        if (!group_lanes[l]) continue;
+        const std::size_t s0 = (g0 + l) * sphere_group_width;
+        test(&g.x[s0], &g.y[s0], &g.z[s0], &g.r[s0], lanes);
+        for (int k = 0; k < sphere_group_width; ++k) pass[g.contact[s0 + k]] |= lanes[k];  // no branch
+      }
+    }
+    pass[count] = 0;
+    kept.resize(padded);
+    int n = 0;
+    for (int k = 0; k < padded; k += 8) {  // most words are all misses
+      std::uint64_t word;
+      std::memcpy(&word, pass + k, 8);
+      if (!word) continue;
+      for (int l = k; l < k + 8; ++l) {
+        kept[n] = begin + l;
+        n += pass[l];
+      }
+    }
+    kept.resize(n);
+  };
   for (std::size_t p = 0; p < body_pairs.size(); ++p) {
     const BodyPair& bp = body_pairs[p];
     const Shape& si = state.shapes[bodies.shape[bp.i]];
@@ -254,44 +350,38 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
     const Vec3 d = images.minimum_image(bodies.position[bp.i] - bodies.position[bp.j]);
     const Quat& qi = bodies.orientation[bp.i];
     const Quat& qj = bodies.orientation[bp.j];
-    // Cull: spheres of i that come within the skin of j's body-frame box, and vice versa.
-    auto cull = [&](int body, const Quat& q_other, const Vec3& centre_to_other, const Shape& other,
-                    std::vector<int>& kept) {
-      kept.clear();
-      if (frames.first[body + 1] - frames.first[body] == 1) {  // one sphere: the pair test below decides
-        kept.push_back(frames.first[body]);
-        return;
-      }
-      // Two necessary conditions for a sphere to have a candidate among the other's: within
-      // the skin of the other's bounding sphere (no rotation needed: tried first), and of its
-      // body-frame box. Neither changes the candidates, only how many spheres reach the pair test.
-      const Mat3 to_other = q_other.conjugate().toRotationMatrix();
-      for (int k = frames.first[body]; k < frames.first[body + 1]; ++k) {
-        const SphereOffset& o = frames.offset[k];
-        const Vec3 from_other = Vec3(o.x, o.y, o.z) - centre_to_other;
-        const double ball = other.bounding_radius + o.radius + skin_;
-        if (from_other.squaredNorm() >= ball * ball) continue;
-        // The box test is in the other body's frame, which its turn moves under this sphere:
-        // by up to its bound (needs_rebuild) times (R + r) / R, R its bounding radius, at the
-        // distance R + r where this sphere would touch it; hence the margin r / R beyond the skin.
-        const Vec3 y = to_other * from_other;
-        const Vec3 limit = other.half_extent + Vec3::Constant(o.radius + skin_ * (1.0 + o.radius / other.bounding_radius));
-        if ((y.cwiseAbs().array() < limit.array()).all()) kept.push_back(k);
-      }
-    };
-    cull(bp.i, qj, -d, sj, near_i);  // j's centre seen from i is at -d
-    cull(bp.j, qi, d, si, near_j);
-    for (int a : near_i) {
+    cull(bp.i, qi, si, qj, -d, sj, near_i_);  // j's centre seen from i is at -d
+    cull(bp.j, qj, sj, qi, d, si, near_j_);
+    if (near_i_.empty() || near_j_.empty()) continue;
+    // The pair test, r_a + r_b + skin, with j's kept spheres as columns.
+    // Padded to whole vectors of 8 with spheres too far to pass, so that the test is a few
+    // full-width steps even for the many pairs with only a handful of spheres kept.
+    const std::size_t nb = near_j_.size(), nb8 = (nb + 7) & ~std::size_t{7};
+    near_x_.resize(nb8), near_y_.resize(nb8), near_z_.resize(nb8), near_r_.resize(nb8);
+    for (std::size_t q = 0; q < nb; ++q) {
+      const SphereOffset& ob = frames.offset[near_j_[q]];
+      near_x_[q] = ob.x, near_y_[q] = ob.y, near_z_[q] = ob.z, near_r_[q] = ob.radius + skin_;
+    }
+    for (std::size_t q = nb; q < nb8; ++q) near_x_[q] = near_y_[q] = near_z_[q] = 1e150, near_r_[q] = 0.0;
+    if (pair_pass_.size() < nb8) pair_pass_.resize(nb8);
+    const double *__restrict bx = near_x_.data(), *__restrict by = near_y_.data(), *__restrict bz = near_z_.data(),
+                 *__restrict br = near_r_.data();
+    std::int64_t* __restrict pass = pair_pass_.data();
+    for (int a : near_i_) {
       const SphereOffset& oa = frames.offset[a];
-      for (int b : near_j) {
-        const SphereOffset& ob = frames.offset[b];
-        const Vec3 dx(d.x() + oa.x - ob.x, d.y() + oa.y - ob.y, d.z() + oa.z - ob.z);
-        const double cut = oa.radius + ob.radius + skin_;
-        if (dx.squaredNorm() < cut * cut) {
-          sphere_a.push_back(a);
-          sphere_b.push_back(b);
-          pair_of.push_back(static_cast<std::int32_t>(p));
-        }
+      const double ax = d.x() + oa.x, ay = d.y() + oa.y, az = d.z() + oa.z, ra = oa.radius;
+      std::int64_t any = 0;
+      for (std::size_t q = 0; q < nb8; ++q) {
+        const double dx = ax - bx[q], dy = ay - by[q], dz = az - bz[q], cut = ra + br[q];
+        pass[q] = dx * dx + dy * dy + dz * dz < cut * cut;
+        any |= pass[q];
+      }
+      if (!any) continue;
+      for (std::size_t q = 0; q < nb; ++q) {
+        if (!pass[q]) continue;
+        sphere_a.push_back(a);
+        sphere_b.push_back(near_j_[q]);
+        pair_of.push_back(static_cast<std::int32_t>(p));
       }
     }
   }
@@ -302,14 +392,31 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
   listed_spheres.clear();
   for (std::size_t k = 0; k < named.size(); ++k)
     if (named[k]) listed_spheres.push_back(static_cast<int>(k));
-  // The new list is sorted by (pair, a, b) and pairs by id, which is the key order; a search
-  // keeps this independent of it.
+  // The new list is sorted by (pair, a, b) and pairs by id, which is the key order (contact
+  // spheres are in ascending shape order): one merge walk finds the carried springs. Should a
+  // list ever not be in key order, the walk misses some, and a search per candidate decides.
   std::size_t restored = 0;
+  auto key_of = [&](std::size_t c) {
+    const BodyPair& bp = body_pairs[pair_of[c]];
+    return SpringKey{bodies.id[bp.i], bodies.id[bp.j], frames.sphere_in_shape[sphere_a[c]],
+                     frames.sphere_in_shape[sphere_b[c]]};
+  };
   if (!carried.empty()) {
+    std::size_t next = 0;
+    for (std::size_t c = 0; c < sphere_a.size() && next < carried.size(); ++c) {
+      const SpringKey key = key_of(c);
+      while (next < carried.size() && carried[next].first < key) ++next;
+      if (next < carried.size() && carried[next].first == key) {
+        spring[c] = carried[next].second;
+        last_touch[c] = carried_touch;
+        ++restored, ++next;
+      }
+    }
+  }
+  if (restored != wanted) {
+    restored = 0;
     for (std::size_t c = 0; c < sphere_a.size() && restored < carried.size(); ++c) {
-      const BodyPair& bp = body_pairs[pair_of[c]];
-      const SpringKey key{bodies.id[bp.i], bodies.id[bp.j], frames.sphere_in_shape[sphere_a[c]],
-                          frames.sphere_in_shape[sphere_b[c]]};
+      const SpringKey key = key_of(c);
       auto it = std::lower_bound(carried.begin(), carried.end(), key,
                                  [](const auto& e, const SpringKey& k) { return e.first < k; });
       if (it != carried.end() && it->first == key) {

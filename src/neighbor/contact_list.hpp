@@ -3,8 +3,9 @@
 /// rebuilds (a Verlet list with skin):
 ///  1. body pairs whose bounding spheres come within the skin (cell binning of body centres);
 ///  2. for each such pair, the sphere pairs within r_a + r_b + skin, after culling each body's
-///     spheres against the other body's box in that body's frame (cheap for cube-like shapes,
-///     whose box is tight).
+///     spheres against the other body's bounding ball and box in that body's frame (cheap for
+///     cube-like shapes, whose box is tight); the cull tests each shape's groups of eight spheres
+///     (Shape::groups) by their bounds first, and a group's spheres only when those pass.
 ///
 /// Guarantee: between rebuilds, every sphere pair that touches is in the list, as long as
 /// needs_rebuild() is honoured: it fires when the two largest displacement bounds of different
@@ -104,6 +105,12 @@ class ContactList {
   std::vector<char> bin_owned_;
   std::vector<int> sort_rank_, sort_slots_, sort_start_;
   std::vector<BodyPair> sort_pairs_;
+  // Scratch of the sphere level: the culls' verdicts, each body's kept spheres (global indices)
+  // and body j's kept spheres as columns (x - d, y - d, z - d, r) for the pair test.
+  std::vector<unsigned char> cull_pass_;
+  std::vector<std::int64_t> pair_pass_;
+  std::vector<int> near_i_, near_j_;
+  std::vector<double> near_x_, near_y_, near_z_, near_r_;
 };
 
 }  // namespace superdem

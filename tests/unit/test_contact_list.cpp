@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <set>
 #include <tuple>
@@ -175,4 +176,38 @@ TEST(ContactList, CellBinningTakesCentresOutsideTheBox) {
   b.build(shifted, g, -1);
   EXPECT_EQ(listed(shifted, g, b, false), listed(s, f, a, false));
   EXPECT_EQ(listed(s, f, a, false), brute_force(s, 0.1));
+}
+
+// The culls test sphere groups' balls before their spheres (Shape::groups): with the 125-sphere
+// near-cubes of the flows at two sizes (1 and 1.4), densely and freely overlapping, the list is
+// still exactly the brute-force set, at a flow's skin and at a wide one.
+TEST(ContactList, EqualsBruteForceForNearCubesOfTwoSizes) {
+  const Shape small = scenes::builder_clump("ladder/s6_n125", 6.0);
+  SphereList scaled = small.spheres;
+  for (Sphere& sp : scaled) sp.centre *= 1.4, sp.radius *= 1.4;
+  const Shape large = make_shape("large", scaled, small.mass() * 1.4 * 1.4 * 1.4, Vec3::Zero(),
+                                 Mat3((small.inertia() * std::pow(1.4, 5)).asDiagonal()), "large");
+  SystemState s;
+  s.shapes = {small, large};
+  s.box.length = Vec3(11.0, 10.0, 9.0);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int k = 0; k < 40; ++k) {
+    Quat q(g(rng), g(rng), g(rng), g(rng));
+    q.normalize();
+    s.bodies.add(k + 1, k % 3 == 0 ? 1 : 0, Vec3(11.0 * u(rng), 10.0 * u(rng), 9.0 * u(rng)), q, Vec3::Zero(),
+                 Vec3::Zero());
+  }
+  SphereFrames f;
+  f.layout(s);
+  f.update(s);
+  for (double skin : {0.02, 0.3}) {
+    SCOPED_TRACE(skin);
+    ContactList list(skin);
+    list.build(s, f, -1);
+    EXPECT_EQ(listed(s, f, list, false), brute_force(s, skin));
+    EXPECT_EQ(listed(s, f, list, true), brute_force(s, 0.0));
+    EXPECT_GT(list.sphere_a.size(), 1000u);
+  }
 }
