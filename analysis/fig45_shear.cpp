@@ -185,8 +185,10 @@ std::vector<RheologyGroup> fit_groups(const ShearResults& results, const superde
     g.rule = mu == 0.0 ? Mu0Rule::no_curvature : Mu0Rule::linear_intercept;
     std::vector<RheologyPoint> data;
     for (const ShearCase* c : points) data.push_back({c->inertial_number, c->mu_tilde, c->mu_tilde_error});
+    superdem::RheologyOptions fit = options;
+    if (fit.small_points == 0) fit.small_points = std::max<int>(4, static_cast<int>(data.size()));  // every point
     try {
-      g.fit = fit_rheology(data, g.rule, options);
+      g.fit = fit_rheology(data, g.rule, fit);
     } catch (const Error& e) {
       // Too few points or no convergence: the group is drawn without its fit (header comment).
       g.no_fit_reason = e.what();
@@ -243,9 +245,10 @@ int shear_figure_main(int argc, char** argv, const std::string& figure, const st
     app.add_option("--rate", rate, "the shear rate of I: bulk (measured away from the walls) or nominal (v_upp/gap)")
         ->check(CLI::IsMember({"bulk", "nominal"}))
         ->capture_default_str();
+    options.fit.small_points = 0;  // every point of a group (figures/README.md, Fig. 4)
     app.add_option("--small-points", options.fit.small_points,
-                   "mu = 0: the points at smallest I whose log-log curvature mu~0 removes (at least 4)")
-        ->check(CLI::Range(4, 1000))
+                   "mu = 0: the points at smallest I whose log-log curvature mu~0 removes (at least 4; 0: all)")
+        ->check(CLI::IsMember({0}) | CLI::Range(4, 1000))
         ->capture_default_str();
   };
   return figure_command(argc, argv, figure, description, add_options,

@@ -87,7 +87,8 @@ struct RheologyGroup {
   std::string no_fit_reason;  ///< why `fit` is empty
 };
 
-/// Groups sorted by s, fidelity (star last), mu; each fitted by its rule.
+/// Groups sorted by s, fidelity (star last), mu; each fitted by its rule. `small_points` 0
+/// takes every point of a group for the no-curvature rule (the figures' default).
 std::vector<RheologyGroup> fit_groups(const ShearResults& results,
                                       const superdem::RheologyOptions& options = {});
 
