@@ -276,44 +276,38 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
     const double ball0 = other.bounding_radius + skin_, grow = 1.0 + skin_ / other.bounding_radius;
     const double hx = other.half_extent.x() + skin_, hy = other.half_extent.y() + skin_,
                  hz = other.half_extent.z() + skin_;
-    // One verdict per sphere of a group (eight lanes): within reach of the other's ball and box.
-    auto test = [&](const double* __restrict x, const double* __restrict y, const double* __restrict z,
-                    const double* __restrict r, std::int64_t* __restrict out) {
-      for (int l = 0; l < sphere_group_width; ++l) {
-        const double fx = x[l] - cx, fy = y[l] - cy, fz = z[l] - cz;
-        const double ball = ball0 + r[l], limit = r[l] * grow;
-        const double yx = m00 * fx + m01 * fy + m02 * fz;
-        const double yy = m10 * fx + m11 * fy + m12 * fz;
-        const double yz = m20 * fx + m21 * fy + m22 * fz;
-        out[l] = (fx * fx + fy * fy + fz * fz < ball * ball) & (std::abs(yx) < hx + limit) &
-                 (std::abs(yy) < hy + limit) & (std::abs(yz) < hz + limit);
-      }
-    };
-    // The same for eight groups, from their bounds (geometry/sphere_groups.hpp): a sphere k of
-    // group g lies within radius_g - r_k of its centre G, so |c_k - c| < R + skin + r_k needs
-    // |G - c| < R + skin + radius_g; and its centre's image in the other's frame differs from
-    // G's along axis a by at most sum_b |M_ab| extent_b, with r_k grow <= largest_g grow.
+    // One verdict per lane, eight lanes: a ball of radius `reach` about (x, y, z) within the
+    // skin of the other's bounding sphere, and its point within the other's box widened by the
+    // skin, `margin` x grow and, with a box of half extents (ex, ey, ez) about the point, that
+    // box's shadow sum_b |M_ab| e_b on each of the other's axes. For a sphere: reach = margin =
+    // r and no box. For a group (geometry/sphere_groups.hpp): a sphere k lies within radius_g -
+    // r_k of the centre G, so |c_k - c| < R + skin + r_k needs |G - c| < R + skin + radius_g;
+    // and its centre's image differs from G's along axis a by at most the shadow, with r_k grow
+    // <= largest_g grow: reach = radius_g, margin = largest_g.
     const double a00 = std::abs(m00), a01 = std::abs(m01), a02 = std::abs(m02), a10 = std::abs(m10),
                  a11 = std::abs(m11), a12 = std::abs(m12), a20 = std::abs(m20), a21 = std::abs(m21),
                  a22 = std::abs(m22);
-    const SphereGroups& g = self.groups;
-    auto test_groups = [&](std::size_t g0, std::int64_t* __restrict out) {
-      const double *__restrict x = &g.gx[g0], *__restrict y = &g.gy[g0], *__restrict z = &g.gz[g0];
-      const double *__restrict ex = &g.ex[g0], *__restrict ey = &g.ey[g0], *__restrict ez = &g.ez[g0];
-      const double *__restrict rad = &g.radius[g0], *__restrict big = &g.largest[g0];
+    auto test = [&]<bool boxed>(const double* __restrict x, const double* __restrict y, const double* __restrict z,
+                                const double* __restrict reach, const double* __restrict margin,
+                                const double* __restrict ex, const double* __restrict ey,
+                                const double* __restrict ez, std::int64_t* __restrict out) {
       for (int l = 0; l < sphere_group_width; ++l) {
         const double fx = x[l] - cx, fy = y[l] - cy, fz = z[l] - cz;
-        const double ball = ball0 + rad[l], limit = big[l] * grow;
+        const double ball = ball0 + reach[l], limit = margin[l] * grow;
         const double yx = m00 * fx + m01 * fy + m02 * fz;
         const double yy = m10 * fx + m11 * fy + m12 * fz;
         const double yz = m20 * fx + m21 * fy + m22 * fz;
-        const double sx = a00 * ex[l] + a01 * ey[l] + a02 * ez[l];
-        const double sy = a10 * ex[l] + a11 * ey[l] + a12 * ez[l];
-        const double sz = a20 * ex[l] + a21 * ey[l] + a22 * ez[l];
+        double sx = 0.0, sy = 0.0, sz = 0.0;
+        if constexpr (boxed) {
+          sx = a00 * ex[l] + a01 * ey[l] + a02 * ez[l];
+          sy = a10 * ex[l] + a11 * ey[l] + a12 * ez[l];
+          sz = a20 * ex[l] + a21 * ey[l] + a22 * ez[l];
+        }
         out[l] = (fx * fx + fy * fy + fz * fz < ball * ball) & (std::abs(yx) < hx + limit + sx) &
                  (std::abs(yy) < hy + limit + sy) & (std::abs(yz) < hz + limit + sz);
       }
     };
+    const SphereGroups& g = self.groups;
     // Verdicts per contact sphere, in words of 8, and one more: the padding slots' (count).
     const int padded = (count + 7) & ~7, marks = std::max(padded, count + 1);
     if (cull_pass_.size() < static_cast<std::size_t>(marks)) cull_pass_.resize(marks);
@@ -321,11 +315,13 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
     std::fill(pass, pass + marks, 0);
     std::int64_t lanes[sphere_group_width], group_lanes[sphere_group_width];  // 64-bit: one vector width
     for (std::size_t g0 = 0; g0 < g.gx.size(); g0 += sphere_group_width) {
-      test_groups(g0, group_lanes);
+      test.template operator()<true>(&g.gx[g0], &g.gy[g0], &g.gz[g0], &g.radius[g0], &g.largest[g0], &g.ex[g0],
+                                     &g.ey[g0], &g.ez[g0], group_lanes);
       for (int l = 0; l < sphere_group_width; ++l) {
         if (!group_lanes[l]) continue;
         const std::size_t s0 = (g0 + l) * sphere_group_width;
-        test(&g.x[s0], &g.y[s0], &g.z[s0], &g.r[s0], lanes);
+        test.template operator()<false>(&g.x[s0], &g.y[s0], &g.z[s0], &g.r[s0], &g.r[s0], nullptr, nullptr, nullptr,
+                                        lanes);
         for (int k = 0; k < sphere_group_width; ++k) pass[g.contact[s0 + k]] |= lanes[k];  // no branch
       }
     }

@@ -25,15 +25,11 @@
 #include "io/checkpoint.hpp"
 #include "io/error.hpp"
 
+#include "thread_clock.hpp"
+
 using namespace superdem;
 
 namespace {
-
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 int run(int argc, char** argv) {
   std::string path, case_path;
