@@ -129,7 +129,9 @@ TEST(PerBodyLoops, CentredSpheresAskForARebuildWhenTheTwoLargestMovesPassTheSkin
         s.bodies.position[7] += move * direction;
         if (movers == 2) s.bodies.position[8] -= move * direction;
         wrap_into_box(s.box, s.bodies);
-        if (across) EXPECT_NE(s.bodies.image[7], Eigen::Vector3i::Zero());
+        if (across) {
+          EXPECT_NE(s.bodies.image[7], Eigen::Vector3i::Zero());
+        }
         EXPECT_EQ(list.needs_rebuild(s), move > limit)
             << movers << " moving " << move << (across ? " across" : "");
       }
