@@ -7,7 +7,7 @@ namespace superdem {
 
 namespace {
 
-constexpr double far_away = 1e150;  // squared, still finite: a padding slot passes no distance test
+constexpr double far_away = sphere_group_far;
 
 }  // namespace
 

@@ -21,6 +21,8 @@
 namespace superdem {
 
 inline constexpr int sphere_group_width = 8;
+/// Where padding slots sit: squared, still finite, and no distance test passes.
+inline constexpr double sphere_group_far = 1e150;
 
 struct SphereGroups {
   int groups = 0;                      ///< groups with at least one sphere

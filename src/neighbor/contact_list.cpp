@@ -254,8 +254,8 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
   // candidates, only how many spheres reach the pair test. Both are evaluated in this body's
   // frame, where its spheres are fixed columns (Shape::groups): first for each group, from its
   // bounds (a ball and a box of its spheres), then for the spheres of the groups that pass,
-  // eight at a time without branches; the survivors are
-  // marked in contact-sphere order and compacted. The box test is in the other body's frame,
+  // eight at a time without branches; the survivors are marked in contact-sphere order and
+  // compacted. The box test is in the other body's frame,
   // which its turn moves under this sphere: by up to its bound (needs_rebuild) times (R + r) / R,
   // R its bounding radius, at the distance R + r where this sphere would touch it; hence the
   // margin r / R beyond the skin.
@@ -358,7 +358,7 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
       const SphereOffset& ob = frames.offset[near_j_[q]];
       near_x_[q] = ob.x, near_y_[q] = ob.y, near_z_[q] = ob.z, near_r_[q] = ob.radius + skin_;
     }
-    for (std::size_t q = nb; q < nb8; ++q) near_x_[q] = near_y_[q] = near_z_[q] = 1e150, near_r_[q] = 0.0;
+    for (std::size_t q = nb; q < nb8; ++q) near_x_[q] = near_y_[q] = near_z_[q] = sphere_group_far, near_r_[q] = 0.0;
     if (pair_pass_.size() < nb8) pair_pass_.resize(nb8);
     const double *__restrict bx = near_x_.data(), *__restrict by = near_y_.data(), *__restrict bz = near_z_.data(),
                  *__restrict br = near_r_.data();
