@@ -128,6 +128,7 @@ void write_fig4(const ShearResults& results, const std::vector<RheologyGroup>& g
   make_folder(folder);
   write_text(folder, "fig4.csv", fig4_csv(groups));
   write_text(folder, "fig4_fits.csv", fits_csv(groups));
+  write_text(folder, "fig4_fit_points.csv", fit_points_csv(groups));
 
   const std::map<double, int> dash = friction_dashes(groups);
   const auto [i_lo, i_hi] = inertial_range(groups);

@@ -183,8 +183,33 @@ std::vector<RheologyGroup> fit_groups(const ShearResults& results, const superde
     g.points = points;
     // The study's two rules (PHYSICS.md §6): frictionless data have no linear regime at small I.
     g.rule = mu == 0.0 ? Mu0Rule::no_curvature : Mu0Rule::linear_intercept;
-    std::vector<RheologyPoint> data;
-    for (const ShearCase* c : points) data.push_back({c->inertial_number, c->mu_tilde, c->mu_tilde_error});
+    // One point per upper-wall speed: the seeds at one speed are one rate measured again, and
+    // in a 187-body cell they differ by more than a run's block error (a seed's packing keeps
+    // its own structure), so the mean with the seeds' own scatter is the measurement.
+    std::map<double, std::vector<const ShearCase*>> by_rate;
+    for (const ShearCase* c : points) by_rate[c->v_upp].push_back(c);
+    std::vector<std::tuple<RheologyPoint, int, double>> rates;
+    for (const auto& [v_upp, cases] : by_rate) {
+      const double n = static_cast<double>(cases.size());
+      double i = 0.0, m = 0.0, block = 0.0;
+      for (const ShearCase* c : cases) i += c->inertial_number / n, m += c->mu_tilde / n, block += c->mu_tilde_error * c->mu_tilde_error;
+      double error = std::sqrt(block) / n;
+      if (cases.size() > 1) {
+        double var = 0.0;
+        for (const ShearCase* c : cases) var += (c->mu_tilde - m) * (c->mu_tilde - m) / (n - 1.0);
+        error = std::max(error, std::sqrt(var / n));
+      }
+      rates.push_back({{i, m, error}, static_cast<int>(cases.size()), v_upp});
+    }
+    std::sort(rates.begin(), rates.end(), [](const auto& a, const auto& b) {
+      return std::get<0>(a).inertial_number < std::get<0>(b).inertial_number;
+    });
+    for (const auto& [point, n, v_upp] : rates) {
+      g.rate_means.push_back(point);
+      g.rate_cases.push_back(n);
+      g.rate_v_upp.push_back(v_upp);
+    }
+    const std::vector<RheologyPoint>& data = g.rate_means;
     superdem::RheologyOptions fit = options;
     if (fit.small_points == 0) fit.small_points = std::max<int>(4, static_cast<int>(data.size()));  // every point
     try {
@@ -198,18 +223,28 @@ std::vector<RheologyGroup> fit_groups(const ShearResults& results, const superde
   return out;
 }
 
+std::string fit_points_csv(const std::vector<RheologyGroup>& groups) {
+  std::string csv = "series,label,v_upp,cases,I,mu_tilde,mu_tilde_err\n";
+  for (const RheologyGroup& g : groups)
+    for (std::size_t k = 0; k < g.rate_means.size(); ++k)
+      csv += fmt::format("{},{},{},{},{},{},{}\n", g.series, g.label, format_number(g.rate_v_upp[k]), g.rate_cases[k],
+                         format_number(g.rate_means[k].inertial_number), format_number(g.rate_means[k].mu),
+                         format_number(g.rate_means[k].mu_error));
+  return csv;
+}
+
 std::string fits_csv(const std::vector<RheologyGroup>& groups) {
   std::string csv =
       "series,label,s,fidelity,mu,mu_plot,points,I_min,I_max,rule,mu0,mu0_err,d,d_err,alpha,alpha_err,chi2,"
       "intercept_vs_lowest_mu,free_mu0,free_mu0_err,free_d,free_d_err,free_alpha,free_alpha_err,free_converged,"
-      "no_fit_reason\n";
+      "no_fit_reason,slope,slope_err,error_scale,rates\n";
   for (const RheologyGroup& g : groups) {
     const bool f = g.fit.has_value();
     const RheologyFit fit = f ? *g.fit : RheologyFit{};
     const bool linear = g.rule == Mu0Rule::linear_intercept;
     std::string reason = g.no_fit_reason;
     std::replace(reason.begin(), reason.end(), ',', ';');  // one CSV field
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.series,
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.series,
                        g.label, format_number(g.s), g.fidelity, format_number(g.mu),
                        format_number(g.mu > 0.0 ? g.mu : 5e-4), g.points.size(),
                        format_number(g.points.front()->inertial_number), format_number(g.points.back()->inertial_number),
@@ -223,7 +258,9 @@ std::string fits_csv(const std::vector<RheologyGroup>& groups) {
                        optional_number(f && fit.free_converged, fit.free_d_error),
                        optional_number(f && fit.free_converged, fit.free_alpha),
                        optional_number(f && fit.free_converged, fit.free_alpha_error),
-                       f ? (fit.free_converged ? "1" : "0") : "", reason);
+                       f ? (fit.free_converged ? "1" : "0") : "", reason, optional_number(f && linear, fit.slope),
+                       optional_number(f && linear, fit.slope_error), optional_number(f, fit.error_scale),
+                       g.rate_means.size());
   }
   return csv;
 }

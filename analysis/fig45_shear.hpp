@@ -82,6 +82,12 @@ struct RheologyGroup {
   std::string fidelity;
   double mu = 0.0;
   std::vector<const ShearCase*> points;
+  /// What the fit takes: one point per upper-wall speed, the mean over its cases (seeds) of I and
+  /// mu~, with the larger of the propagated block error sqrt(sum sigma^2) / n and the seeds'
+  /// standard error SD / sqrt(n); sorted by I.
+  std::vector<superdem::RheologyPoint> rate_means;
+  std::vector<int> rate_cases;  ///< cases behind each rate mean
+  std::vector<double> rate_v_upp;
   Mu0Rule rule = Mu0Rule::no_curvature;
   std::optional<RheologyFit> fit;
   std::string no_fit_reason;  ///< why `fit` is empty
@@ -94,6 +100,9 @@ std::vector<RheologyGroup> fit_groups(const ShearResults& results,
 
 /// The rule's name as in rheology_fit_json: "no_curvature", "linear_intercept".
 std::string rule_name(Mu0Rule rule);
+
+/// The points each fit took (rate_means): series, label, v_upp, cases, I, mu~ and its error.
+std::string fit_points_csv(const std::vector<RheologyGroup>& groups);
 
 /// The fit table shared by Figs. 4 and 5: one row per group (empty fit columns and the reason
 /// when a group has no fit).

@@ -80,6 +80,7 @@ Eigen::VectorXd polyfit(const std::vector<double>& x, const std::vector<double>&
 
 struct Core {
   double mu0 = 0.0, d = 0.0, alpha = 0.0, intercept_vs_lowest = 0.0;
+  double slope = 0.0;  // linear_intercept: the linear fit's slope
   bool ok = false;
 };
 
@@ -108,7 +109,9 @@ Core fit_core(std::vector<RheologyPoint> pts, Mu0Rule rule, const RheologyOption
   if (rule == Mu0Rule::linear_intercept) {
     std::vector<double> x, y, w;
     for (const auto& p : pts) x.push_back(p.inertial_number), y.push_back(p.mu), w.push_back(1.0 / (p.mu_error * p.mu_error));
-    r.mu0 = polyfit(x, y, w, 1)(0);
+    const Eigen::VectorXd line = polyfit(x, y, w, 1);
+    r.mu0 = line(0);
+    r.slope = line(1);
     r.intercept_vs_lowest = (r.mu0 - lowest) / lowest;
   } else {
     const std::vector<RheologyPoint> small(pts.begin(), pts.begin() + o.small_points);
@@ -190,26 +193,6 @@ RheologyFit fit_rheology(const std::vector<RheologyPoint>& points, Mu0Rule rule,
     const double r = (f.mu0 + f.d * std::pow(p.inertial_number, f.alpha) - p.mu) / p.mu_error;
     f.chi2 += r * r;
   }
-  // Parametric resampling for the errors.
-  std::mt19937_64 rng(options.seed);
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  std::vector<double> m0, dd, aa;
-  for (int k = 0; k < options.resamples; ++k) {
-    std::vector<RheologyPoint> q = points;
-    for (auto& p : q) p.mu += p.mu_error * gauss(rng);
-    const Core c = fit_core(q, rule, options);
-    if (!c.ok) continue;
-    m0.push_back(c.mu0), dd.push_back(c.d), aa.push_back(c.alpha);
-  }
-  auto sd = [](const std::vector<double>& v) -> double {
-    if (v.size() < 2) return static_cast<double>(NAN);
-    double m = 0.0, s = 0.0;
-    for (double x : v) m += x;
-    m /= v.size();
-    for (double x : v) s += (x - m) * (x - m);
-    return std::sqrt(s / (v.size() - 1));
-  };
-  f.mu0_error = sd(m0), f.d_error = sd(dd), f.alpha_error = sd(aa);
   // Free three-parameter fit, from the rule's values.
   std::vector<double> y, s;
   for (const auto& p : points) y.push_back(p.mu), s.push_back(p.mu_error);
@@ -225,16 +208,57 @@ RheologyFit fit_rheology(const std::vector<RheologyPoint>& points, Mu0Rule rule,
     }
   };
   Eigen::MatrixXd cov;
-  double chi2 = 0.0;
+  double free_chi2 = 0.0;
   if (points.size() > 3) {
-    f.free_converged = least_squares(model, y, s, p, cov, chi2);
+    f.free_converged = least_squares(model, y, s, p, cov, free_chi2);
     f.free_mu0 = p(0), f.free_d = p(1), f.free_alpha = p(2);
     // Errors scaled by the reduced chi^2 when it exceeds 1 (the given errors are then too small).
-    const double scale = std::max(1.0, chi2 / static_cast<double>(points.size() - 3));
+    const double scale = std::max(1.0, free_chi2 / static_cast<double>(points.size() - 3));
     f.free_mu0_error = std::sqrt(scale * cov(0, 0));
     f.free_d_error = std::sqrt(scale * cov(1, 1));
     f.free_alpha_error = std::sqrt(scale * cov(2, 2));
   }
+  // Parametric resampling for the errors. Where the points scatter about a least-squares fit by
+  // more than their errors say (reduced chi^2 above 1: seeds at one rate differ by more than a
+  // run's block error), every error is enlarged by the Birge ratio before drawing. The reduced
+  // chi^2 is the smaller of the free fit's (n - 3 degrees of freedom) and, for the linear rule,
+  // the line's (n - 2); not the rule's own fit, whose mu0 is not a least-squares value (the
+  // no-curvature root can leave chi^2 several times n on data with the right errors).
+  double reduced = INFINITY;
+  if (f.free_converged) reduced = free_chi2 / static_cast<double>(points.size() - 3);
+  if (rule == Mu0Rule::linear_intercept) {
+    double line_chi2 = 0.0;
+    for (const auto& pt : points) {
+      const double r = (core.mu0 + core.slope * pt.inertial_number - pt.mu) / pt.mu_error;
+      line_chi2 += r * r;
+    }
+    reduced = std::min(reduced, line_chi2 / static_cast<double>(points.size() - 2));
+  }
+  f.error_scale = std::isfinite(reduced) ? std::max(1.0, std::sqrt(reduced)) : 1.0;
+  std::mt19937_64 rng(options.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<double> m0, dd, aa, sl;
+  for (int k = 0; k < options.resamples; ++k) {
+    std::vector<RheologyPoint> q = points;
+    for (auto& pt : q) pt.mu += f.error_scale * pt.mu_error * gauss(rng);
+    const Core c = fit_core(q, rule, options);
+    if (!c.ok) continue;
+    m0.push_back(c.mu0), dd.push_back(c.d), aa.push_back(c.alpha), sl.push_back(c.slope);
+  }
+  // Half the central 68.3% range (the standard deviation for a Gaussian): a few resampled sets
+  // whose power law runs away (d to 1e7 where mu~ is flat) do not decide it, as they would an SD.
+  auto spread = [](std::vector<double> v) -> double {
+    if (v.size() < 2) return static_cast<double>(NAN);
+    std::sort(v.begin(), v.end());
+    auto at = [&](double q) {
+      const double x = q * static_cast<double>(v.size() - 1);
+      const std::size_t k = std::min(static_cast<std::size_t>(x), v.size() - 2);
+      return v[k] + (x - static_cast<double>(k)) * (v[k + 1] - v[k]);
+    };
+    return 0.5 * (at(0.841345) - at(0.158655));
+  };
+  f.mu0_error = spread(m0), f.d_error = spread(dd), f.alpha_error = spread(aa);
+  if (rule == Mu0Rule::linear_intercept) f.slope = core.slope, f.slope_error = spread(sl);
   return f;
 }
 
@@ -256,7 +280,12 @@ nlohmann::json rheology_fit_json(const RheologyFit& f) {
                         {"alpha", f.free_alpha},
                         {"alpha_error", f.free_alpha_error},
                         {"converged", f.free_converged}}}};
-  if (f.rule == Mu0Rule::linear_intercept) j["intercept_vs_lowest_mu"] = f.intercept_vs_lowest;
+  j["error_scale"] = f.error_scale;
+  if (f.rule == Mu0Rule::linear_intercept) {
+    j["intercept_vs_lowest_mu"] = f.intercept_vs_lowest;
+    j["slope"] = f.slope;
+    j["slope_error"] = f.slope_error;
+  }
   return j;
 }
 

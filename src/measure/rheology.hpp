@@ -12,7 +12,13 @@
 /// With mu0 fixed by its rule, (d, alpha) come from Gauss-Newton (Levenberg-damped) weighted
 /// least squares of mu~ - mu0 = d I^alpha. Uncertainties: parametric resampling, the whole rule
 /// repeated on `resamples` data sets drawn with each point's error (Gaussian, fixed seed), so
-/// the error of mu0 propagates into d and alpha; the standard deviations are reported. A free
+/// the error of mu0 propagates into d and alpha; each error is half the central 68.3% range of
+/// the resampled values (a standard deviation for Gaussian scatter, and not decided by the few
+/// sets whose power law runs away where mu~ is flat). When the points scatter about the fit more
+/// than their errors say (reduced chi^2 > 1 of the free fit, or of the linear rule's line; e.g.
+/// seeds at one rate), the errors drawn are enlarged by the Birge ratio sqrt(chi^2 / dof)
+/// (`error_scale`). The linear rule also
+/// reports its line's slope (d at alpha = 1) with its resampled error. A free
 /// three-parameter fit (mu0, d, alpha) with its covariance (J^T W J)^-1 is reported beside it.
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -37,6 +43,10 @@ struct RheologyFit {
   std::int64_t points = 0;
   /// linear_intercept: (mu0 - min mu~) / min mu~ (the study's 1.5% check).
   double intercept_vs_lowest = 0.0;
+  /// linear_intercept: the slope of the linear fit (d with alpha = 1), and its error.
+  double slope = 0.0, slope_error = 0.0;
+  /// The factor applied to the points' errors in the resampling: max(1, sqrt(reduced chi^2)).
+  double error_scale = 1.0;
   // The free fit of all three parameters.
   double free_mu0 = 0.0, free_d = 0.0, free_alpha = 0.0;
   double free_mu0_error = 0.0, free_d_error = 0.0, free_alpha_error = 0.0;

@@ -158,6 +158,8 @@ void ShearProtocol::freeze(Engine& sim) {
     throw Error("/protocol/wall_layer", "every body would be frozen to a wall: the cell is too thin for wall_layer");
   coverage_lower_ = layer_coverage(s, frozen_lower_);
   coverage_upper_ = layer_coverage(s, frozen_upper_);
+  double circumradius = 0.0;  // the largest body's, for the message
+  for (const Shape& shape : s.shapes) circumradius = std::max(circumradius, shape.bounding_radius);
   for (const auto& [which, coverage, count] : {std::tuple{"lower", coverage_lower_, frozen_lower_.size()},
                                                std::tuple{"upper", coverage_upper_, frozen_upper_.size()}})
     if (coverage < settings_.min_wall_coverage)
@@ -166,9 +168,9 @@ void ShearProtocol::freeze(Engine& sim) {
                               "discs over its area), under min_wall_coverage = {}: a layer that sparse is a smooth wall "
                               "with a few posts, which a sliding plug of grains jams against. The layer takes the bodies "
                               "whose centre is within wall_layer = {} a of the flat wall at the end of the fill, and a body "
-                              "touching it can have its centre as far away as its circumradius (2.0 a for an s = 6 body "
-                              "of size 1.4 on a corner): raise wall_layer to take every body that touches the wall",
-                              which, count, coverage, settings_.min_wall_coverage, settings_.wall_layer));
+                              "touching it can have its centre as far away as its circumradius ({:.2f} a for the largest "
+                              "body here, on a corner): raise wall_layer to take every body that touches the wall",
+                              which, count, coverage, settings_.min_wall_coverage, settings_.wall_layer, circumradius));
   slots_built_at_ = -1;
   map_slots(sim);
   // The layers start at rest with their walls.

@@ -161,6 +161,13 @@ TEST_F(AnalysisFig4, InterceptErrorIsTheWeightedLeastSquaresOne) {
   const double expected = std::sqrt(sxx / (s * sxx - sx * sx));
   const auto rows = read_csv(*out_ + "/fig4_fits.csv");
   EXPECT_NEAR(num(rows[1], "mu0_err"), expected, 0.2 * expected);
+  // The line's slope (d at alpha = 1, here the exact 0.8) and its error, the textbook
+  // sqrt(S / (S Sxx - Sx^2)); the exact points need no error scaling.
+  EXPECT_NEAR(num(rows[1], "slope"), 0.8, 1e-9);
+  const double expected_slope = std::sqrt(s / (s * sxx - sx * sx));
+  EXPECT_NEAR(num(rows[1], "slope_err"), expected_slope, 0.2 * expected_slope);
+  EXPECT_DOUBLE_EQ(num(rows[1], "error_scale"), 1.0);
+  EXPECT_EQ(rows[0].at("slope"), "");  // only for the linear rule
 }
 
 TEST_F(AnalysisFig4, CsvHoldsThePointsAndTheCollapse) {
@@ -261,4 +268,41 @@ TEST(AnalysisFig4Binary, PlotsSkipsAndReportsErrorsInOneLine) {
   EXPECT_EQ(run_process({SUPERDEM_FIG4_BINARY, fixture("shear_campaign"), "--rate", "wall"}, log), 2);
   std::filesystem::remove_all(out);
   std::filesystem::remove(log);
+}
+
+TEST(AnalysisShear, SeedsAtOneSpeedAreFittedAsTheirMean) {
+  // Two seeds at each of four speeds (frictional, the linear rule): the fit takes one point per
+  // speed, the mean of I and mu~, with the larger of sqrt(sum sigma^2) / n and SD / sqrt(n).
+  ShearResults r;
+  const double speeds[] = {1, 2, 4, 8};
+  for (int k = 0; k < 4; ++k)
+    for (int seed = 1; seed <= 2; ++seed) {
+      ShearCase c;
+      c.id = "v" + std::to_string(k) + "_seed" + std::to_string(seed);
+      c.s = 3.0, c.mu = 0.5, c.seed = seed, c.v_upp = speeds[k];
+      c.inertial_number = 0.01 * speeds[k] * (seed == 1 ? 0.9 : 1.1);
+      // seed 2 sits 0.02 above seed 1 at the slowest speed only, otherwise 0.002 (under the block error)
+      c.mu_tilde = 0.4 + 0.5 * 0.01 * speeds[k] + (seed == 2 ? (k == 0 ? 0.02 : 0.002) : 0.0);
+      c.mu_tilde_error = 0.004;
+      r.cases.push_back(c);
+    }
+  const std::vector<RheologyGroup> groups = fit_groups(r);
+  ASSERT_EQ(groups.size(), 1u);
+  const RheologyGroup& g = groups[0];
+  ASSERT_EQ(g.points.size(), 8u);
+  ASSERT_EQ(g.rate_means.size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    SCOPED_TRACE(k);
+    EXPECT_EQ(g.rate_cases[k], 2);
+    EXPECT_DOUBLE_EQ(g.rate_v_upp[k], speeds[k]);
+    EXPECT_NEAR(g.rate_means[k].inertial_number, 0.01 * speeds[k], 1e-15);
+    const double shift = k == 0 ? 0.02 : 0.002;
+    EXPECT_NEAR(g.rate_means[k].mu, 0.4 + 0.5 * 0.01 * speeds[k] + shift / 2, 1e-14);
+    // seeds' standard error: SD = shift / sqrt(2), over sqrt(2): shift / 2 (0.01 at the slowest);
+    // the block error sqrt(2) 0.004 / 2 = 0.00283 wins elsewhere
+    EXPECT_NEAR(g.rate_means[k].mu_error, k == 0 ? 0.01 : std::sqrt(2.0) * 0.004 / 2.0, 1e-12);
+  }
+  ASSERT_TRUE(g.fit.has_value());
+  const std::string csv = fit_points_csv(groups);
+  EXPECT_NE(csv.find("\n0,s = 3; mu = 0.5,1,2,"), std::string::npos) << csv;  // series, label, v_upp, cases
 }

@@ -96,6 +96,34 @@ TEST(Rheology, LinearInterceptRuleForFrictionalData) {
   EXPECT_LT(std::abs(f.free_mu0 - 0.38), 3.0 * f.free_mu0_error);
 }
 
+TEST(Rheology, ErrorsTooSmallForTheScatterAreEnlarged) {
+  // The points scatter by 3 times the errors they state (seeds differing by more than a run's
+  // block error). Over 20 realisations the reported mu0 and slope errors must still match the
+  // true spread within a factor 2: the Birge ratio (about 3 here) enlarges them; without it
+  // they would be 3 times too small.
+  std::vector<double> mu0s, slopes;
+  double reported_mu0 = 0.0, reported_slope = 0.0, scale = 0.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    auto pts = synthetic(0.38, 1.2, 1.0, 6e-3, 300 + trial, 1e-3, 0.1, 10);
+    for (auto& p : pts) p.mu_error /= 3.0;
+    const RheologyFit f = fit_rheology(pts, Mu0Rule::linear_intercept, {.resamples = 200, .seed = 9});
+    mu0s.push_back(f.mu0), slopes.push_back(f.slope);
+    reported_mu0 += f.mu0_error / 20.0, reported_slope += f.slope_error / 20.0, scale += f.error_scale / 20.0;
+  }
+  auto sd = [](const std::vector<double>& v) {
+    double m = 0, s = 0;
+    for (double x : v) m += x / v.size();
+    for (double x : v) s += (x - m) * (x - m) / (v.size() - 1);
+    return std::sqrt(s);
+  };
+  EXPECT_GT(scale, 2.0);
+  EXPECT_LT(scale, 4.0);
+  EXPECT_GT(reported_mu0, 0.5 * sd(mu0s));
+  EXPECT_LT(reported_mu0, 2.0 * sd(mu0s));
+  EXPECT_GT(reported_slope, 0.5 * sd(slopes));
+  EXPECT_LT(reported_slope, 2.0 * sd(slopes));
+}
+
 TEST(Rheology, BadInputIsAnError) {
   EXPECT_THROW(fit_rheology({{0.01, 0.2, 0.01}, {0.1, 0.3, 0.01}}, Mu0Rule::linear_intercept), Error);
   EXPECT_THROW(fit_rheology({{0.0, 0.2, 0.01}, {0.01, 0.25, 0.01}, {0.1, 0.3, 0.01}, {0.2, 0.35, 0.01}},

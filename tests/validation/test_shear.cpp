@@ -226,6 +226,8 @@ TEST(Shear, ARoughWallTooSparseIsRefusedWhenTheFillEnds) {
     EXPECT_EQ(e.where(), "/protocol/wall_layer");
     EXPECT_NE(std::string(e.what()).find("rough wall would be"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("min_wall_coverage = 0.95"), std::string::npos) << e.what();
+    // the largest body's circumradius: the 1.4 a sphere's
+    EXPECT_NE(std::string(e.what()).find("(1.40 a for the largest body"), std::string::npos) << e.what();
   }
   EXPECT_EQ(protocol.phase(), ShearPhase::fill);
 }
