@@ -203,8 +203,8 @@ void write_fig4(const ShearResults& results, const std::vector<RheologyGroup>& g
     inset += "  1/0 notitle\n";
     inset_block = fmt::format(
         "  # inset of (b): the frictional groups, mu~ - mu~0 (points <= 0 cannot be drawn on log axes)\n"
-        "  set lmargin at screen 0.31\n  set rmargin at screen 0.60\n"
-        "  set tmargin at screen 0.535\n  set bmargin at screen 0.345\n"
+        "  set lmargin at screen 0.52\n  set rmargin at screen 0.955\n"
+        "  set tmargin at screen 0.31\n  set bmargin at screen 0.115\n"
         "  set xtics {} font tiny offset 0, 0.4\n"
         "  set ytics 100 font tiny offset 0.6, 0\n"
         "  set yrange [{}:*]\n"
@@ -250,8 +250,8 @@ void write_fig4(const ShearResults& results, const std::vector<RheologyGroup>& g
       "  set logscale y\n  set format y '10^{{%T}}'\n  set yrange [{11}:*]\n"
       "  set xlabel 'I'\n"
       "  set ylabel 'μ̃/μ̃_0 − 1'\n"
-      "  set key bottom right samplen 1.6 spacing 0.95 font small reverse Left width 0 maxrows 6\n"
-      "  set label 1 '(b)' at graph 0.04, graph 0.08\n"
+      "  set key top left samplen 1.6 spacing 0.95 font small reverse Left width 0 maxrows 6\n"
+      "  set label 1 '(b)' at graph 0.04, graph 0.06\n"
       "  plot \\\n{9}"
       "{10}"
       "  unset multiplot\n"
@@ -259,7 +259,7 @@ void write_fig4(const ShearResults& results, const std::vector<RheologyGroup>& g
       "}}\n",
       results.folder, format_number(i_lo), format_number(i_hi), functions, "    " + png_terminal(1.45, "fig4.png"),
       "    " + svg_terminal(1.45, "fig4.svg"), decade_tics(i_lo, i_hi, false), panel_a, decade_tics(i_lo, i_hi, true),
-      panel_b, inset_block, format_number(log_floor(scaled)));
+      panel_b, inset_block, format_number(0.1 * log_floor(scaled)));  // a decade below the data: room for the inset
   write_text(folder, "fig4.gp", gp);
   if (plot) run_gnuplot(folder, "fig4.gp");
 }
