@@ -38,7 +38,7 @@ fs = 8
   keyentry with points lc rgb '#000000' pt 6 ps 2.4 title 'study, refs.'
   set key off
   set logscale y
-  set yrange [0.03384:8.568]
+  set yrange [0.04991:87.05]
   set format y '%g'
   set ylabel 'd'
   set label 1 '(b)' at graph 0.93, graph 0.1
