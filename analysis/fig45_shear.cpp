@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "figure_main.hpp"
+#include "stats.hpp"
 #include "io/error.hpp"
 
 namespace superdem::analysis {
@@ -188,28 +189,21 @@ std::vector<RheologyGroup> fit_groups(const ShearResults& results, const superde
     // its own structure), so the mean with the seeds' own scatter is the measurement.
     std::map<double, std::vector<const ShearCase*>> by_rate;
     for (const ShearCase* c : points) by_rate[c->v_upp].push_back(c);
-    std::vector<std::tuple<RheologyPoint, int, double>> rates;
     for (const auto& [v_upp, cases] : by_rate) {
-      const double n = static_cast<double>(cases.size());
-      double i = 0.0, m = 0.0, block = 0.0;
-      for (const ShearCase* c : cases) i += c->inertial_number / n, m += c->mu_tilde / n, block += c->mu_tilde_error * c->mu_tilde_error;
-      double error = std::sqrt(block) / n;
-      if (cases.size() > 1) {
-        double var = 0.0;
-        for (const ShearCase* c : cases) var += (c->mu_tilde - m) * (c->mu_tilde - m) / (n - 1.0);
-        error = std::max(error, std::sqrt(var / n));
+      std::vector<double> i, m;
+      double block = 0.0;
+      for (const ShearCase* c : cases) {
+        i.push_back(c->inertial_number), m.push_back(c->mu_tilde);
+        block += c->mu_tilde_error * c->mu_tilde_error;
       }
-      rates.push_back({{i, m, error}, static_cast<int>(cases.size()), v_upp});
+      const SeedMean mu = seed_mean(m);
+      const double error = std::max(std::sqrt(block) / mu.n, mu.sem);  // sem is 0 for one case
+      g.rates.push_back({v_upp, mu.n, {seed_mean(i).mean, mu.mean, error}});
     }
-    std::sort(rates.begin(), rates.end(), [](const auto& a, const auto& b) {
-      return std::get<0>(a).inertial_number < std::get<0>(b).inertial_number;
-    });
-    for (const auto& [point, n, v_upp] : rates) {
-      g.rate_means.push_back(point);
-      g.rate_cases.push_back(n);
-      g.rate_v_upp.push_back(v_upp);
-    }
-    const std::vector<RheologyPoint>& data = g.rate_means;
+    std::sort(g.rates.begin(), g.rates.end(),
+              [](const RateMean& a, const RateMean& b) { return a.point.inertial_number < b.point.inertial_number; });
+    std::vector<RheologyPoint> data;
+    for (const RateMean& r : g.rates) data.push_back(r.point);
     superdem::RheologyOptions fit = options;
     if (fit.small_points == 0) fit.small_points = std::max<int>(4, static_cast<int>(data.size()));  // every point
     try {
@@ -226,10 +220,10 @@ std::vector<RheologyGroup> fit_groups(const ShearResults& results, const superde
 std::string fit_points_csv(const std::vector<RheologyGroup>& groups) {
   std::string csv = "series,label,v_upp,cases,I,mu_tilde,mu_tilde_err\n";
   for (const RheologyGroup& g : groups)
-    for (std::size_t k = 0; k < g.rate_means.size(); ++k)
-      csv += fmt::format("{},{},{},{},{},{},{}\n", g.series, g.label, format_number(g.rate_v_upp[k]), g.rate_cases[k],
-                         format_number(g.rate_means[k].inertial_number), format_number(g.rate_means[k].mu),
-                         format_number(g.rate_means[k].mu_error));
+    for (const RateMean& r : g.rates)
+      csv += fmt::format("{},{},{},{},{},{},{}\n", g.series, g.label, format_number(r.v_upp), r.cases,
+                         format_number(r.point.inertial_number), format_number(r.point.mu),
+                         format_number(r.point.mu_error));
   return csv;
 }
 
@@ -260,7 +254,7 @@ std::string fits_csv(const std::vector<RheologyGroup>& groups) {
                        optional_number(f && fit.free_converged, fit.free_alpha_error),
                        f ? (fit.free_converged ? "1" : "0") : "", reason, optional_number(f && linear, fit.slope),
                        optional_number(f && linear, fit.slope_error), optional_number(f, fit.error_scale),
-                       g.rate_means.size());
+                       g.rates.size());
   }
   return csv;
 }

@@ -74,6 +74,15 @@ ShearResults read_shear_results(const std::string& folder, RateChoice rate = Rat
 ShearResults read_shear_results(const std::vector<std::string>& folders, RateChoice rate = RateChoice::bulk);
 
 /// One (s, fidelity, mu) group: its points (sorted by I) and the rheology fit.
+/// One upper-wall speed of a group: the mean over its cases (seeds) of I and mu~, with the
+/// larger of the propagated block error sqrt(sum sigma^2) / n and the seeds' standard error
+/// SD / sqrt(n).
+struct RateMean {
+  double v_upp = 0.0;
+  int cases = 0;
+  superdem::RheologyPoint point;
+};
+
 struct RheologyGroup {
   int series = 0;           ///< 0, 1, ... in the order of the groups
   std::string label;        ///< "s = 2; mu = 0"
@@ -82,12 +91,8 @@ struct RheologyGroup {
   std::string fidelity;
   double mu = 0.0;
   std::vector<const ShearCase*> points;
-  /// What the fit takes: one point per upper-wall speed, the mean over its cases (seeds) of I and
-  /// mu~, with the larger of the propagated block error sqrt(sum sigma^2) / n and the seeds'
-  /// standard error SD / sqrt(n); sorted by I.
-  std::vector<superdem::RheologyPoint> rate_means;
-  std::vector<int> rate_cases;  ///< cases behind each rate mean
-  std::vector<double> rate_v_upp;
+  /// What the fit takes: one point per upper-wall speed, sorted by I.
+  std::vector<RateMean> rates;
   Mu0Rule rule = Mu0Rule::no_curvature;
   std::optional<RheologyFit> fit;
   std::string no_fit_reason;  ///< why `fit` is empty
@@ -101,7 +106,7 @@ std::vector<RheologyGroup> fit_groups(const ShearResults& results,
 /// The rule's name as in rheology_fit_json: "no_curvature", "linear_intercept".
 std::string rule_name(Mu0Rule rule);
 
-/// The points each fit took (rate_means): series, label, v_upp, cases, I, mu~ and its error.
+/// The points each fit took (`rates`): series, label, v_upp, cases, I, mu~ and its error.
 std::string fit_points_csv(const std::vector<RheologyGroup>& groups);
 
 /// The fit table shared by Figs. 4 and 5: one row per group (empty fit columns and the reason

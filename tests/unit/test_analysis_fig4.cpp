@@ -290,17 +290,17 @@ TEST(AnalysisShear, SeedsAtOneSpeedAreFittedAsTheirMean) {
   ASSERT_EQ(groups.size(), 1u);
   const RheologyGroup& g = groups[0];
   ASSERT_EQ(g.points.size(), 8u);
-  ASSERT_EQ(g.rate_means.size(), 4u);
+  ASSERT_EQ(g.rates.size(), 4u);
   for (int k = 0; k < 4; ++k) {
     SCOPED_TRACE(k);
-    EXPECT_EQ(g.rate_cases[k], 2);
-    EXPECT_DOUBLE_EQ(g.rate_v_upp[k], speeds[k]);
-    EXPECT_NEAR(g.rate_means[k].inertial_number, 0.01 * speeds[k], 1e-15);
+    EXPECT_EQ(g.rates[k].cases, 2);
+    EXPECT_DOUBLE_EQ(g.rates[k].v_upp, speeds[k]);
+    EXPECT_NEAR(g.rates[k].point.inertial_number, 0.01 * speeds[k], 1e-15);
     const double shift = k == 0 ? 0.02 : 0.002;
-    EXPECT_NEAR(g.rate_means[k].mu, 0.4 + 0.5 * 0.01 * speeds[k] + shift / 2, 1e-14);
+    EXPECT_NEAR(g.rates[k].point.mu, 0.4 + 0.5 * 0.01 * speeds[k] + shift / 2, 1e-14);
     // seeds' standard error: SD = shift / sqrt(2), over sqrt(2): shift / 2 (0.01 at the slowest);
     // the block error sqrt(2) 0.004 / 2 = 0.00283 wins elsewhere
-    EXPECT_NEAR(g.rate_means[k].mu_error, k == 0 ? 0.01 : std::sqrt(2.0) * 0.004 / 2.0, 1e-12);
+    EXPECT_NEAR(g.rates[k].point.mu_error, k == 0 ? 0.01 : std::sqrt(2.0) * 0.004 / 2.0, 1e-12);
   }
   ASSERT_TRUE(g.fit.has_value());
   const std::string csv = fit_points_csv(groups);
