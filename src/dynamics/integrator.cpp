@@ -1,6 +1,7 @@
 #include "dynamics/integrator.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "math/quaternion.hpp"
@@ -104,19 +105,34 @@ Quat rotate_free(const Shape& shape, const Quat& q, const Vec3& angular_momentum
   return out;
 }
 
-void drift(Bodies& bodies, const std::vector<Shape>& shapes, double dt, RotationScheme scheme, std::size_t count) {
+double drift(Bodies& bodies, const std::vector<Shape>& shapes, double dt, RotationScheme scheme, std::size_t count) {
   const std::size_t n = std::min(count, bodies.size());
   // The centres as one flat array of 3n doubles (whole vectors; the same bits as per body),
-  // then the turns, unless no shape turns.
+  // then the turns, unless no shape turns. Eight lanes keep the largest |v_k| (branch-free);
+  // the move is dt times the largest, computed apart so that x's update is untouched.
   double* __restrict x = bodies.position.data()->data();
   const double* __restrict v = bodies.velocity.data()->data();
-  for (std::size_t k = 0; k < 3 * n; ++k) x[k] += dt * v[k];
-  if (all_orientation_free(shapes)) return;
+  constexpr std::size_t width = 8;
+  double fastest[width] = {};
+  std::size_t k = 0;
+  for (; k + width <= 3 * n; k += width) {
+    for (std::size_t l = 0; l < width; ++l) {
+      x[k + l] += dt * v[k + l];
+      fastest[l] = std::max(fastest[l], std::abs(v[k + l]));
+    }
+  }
+  for (; k < 3 * n; ++k) {
+    x[k] += dt * v[k];
+    fastest[0] = std::max(fastest[0], std::abs(v[k]));
+  }
+  const double largest_move = std::abs(dt) * *std::max_element(fastest, fastest + width);
+  if (all_orientation_free(shapes)) return largest_move;
   for (std::size_t b = 0; b < n; ++b) {
     const Shape& shape = shapes[bodies.shape[b]];
     if (shape.orientation_free) continue;
     bodies.orientation[b] = rotate_free(shape, bodies.orientation[b], bodies.angular_momentum[b], dt, scheme);
   }
+  return largest_move;
 }
 
 KineticEnergy kinetic_energy(const Bodies& bodies, const std::vector<Shape>& shapes, std::size_t count) {

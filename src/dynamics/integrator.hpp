@@ -26,7 +26,9 @@ inline constexpr std::size_t all_bodies = static_cast<std::size_t>(-1);
 void kick(Bodies& bodies, const std::vector<Shape>& shapes, double h, std::size_t count = all_bodies);
 
 /// x += dt v and the orientation by the rotation scheme (every body, or the first `count`).
-void drift(Bodies& bodies, const std::vector<Shape>& shapes, double dt, RotationScheme scheme,
+/// Returns the largest coordinate move, max |dt v_k| over the bodies' velocity components (for
+/// MoveBound; NaN components are skipped, as the rebuild test's own maxima skip them).
+double drift(Bodies& bodies, const std::vector<Shape>& shapes, double dt, RotationScheme scheme,
            std::size_t count = all_bodies);
 
 /// One free-rotor step of a single body (exposed for tests).

@@ -36,7 +36,7 @@ void Simulation::step(bool measure) {
   Bodies& bodies = state_.bodies;
   const double dt = settings_.dt;
   kick(bodies, state_.shapes, 0.5 * dt);                     // 1
-  drift(bodies, state_.shapes, dt, settings_.rotation);      // 2
+  list_.note_drift(drift(bodies, state_.shapes, dt, settings_.rotation), state_.box);  // 2
   state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;        // 3 (homogeneous shear)
   wrap_into_box(state_.box, bodies);
   const std::int64_t evaluation = state_.step + 1;
@@ -87,6 +87,7 @@ void scale_box_affinely(SystemState& state, const Vec3& factor) {
 void Simulation::add_body_forces() { superdem::add_body_forces(state_, settings_, state_.bodies.size()); }
 
 void Simulation::scale_box(const Vec3& factor) {
+  list_.forget_moves();
   scale_box_affinely(state_, factor);
   check_box_reach();
 }

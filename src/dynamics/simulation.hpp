@@ -108,7 +108,10 @@ class Simulation : public Engine {
   std::vector<ContactRecord> contacts() const override;
 
   const SystemState& state() const { return state_; }
-  SystemState& mutable_state() { return state_; }
+  SystemState& mutable_state() {  // (the caller may move bodies: the list measures again)
+    list_.forget_moves();
+    return state_;
+  }
   const SimulationSettings& settings() const override { return settings_; }
   SimulationSettings& mutable_settings() override { return settings_; }
   const ContactTotals& last_totals() const override { return last_totals_; }
@@ -121,7 +124,10 @@ class Simulation : public Engine {
   std::vector<Wall>& mutable_walls() override { return state_.walls; }
   std::size_t global_body_count() const override { return state_.bodies.size(); }
   const Bodies& local_bodies() const override { return state_.bodies; }
-  Bodies& mutable_local_bodies() override { return state_.bodies; }
+  Bodies& mutable_local_bodies() override {  // (as mutable_state)
+    list_.forget_moves();
+    return state_.bodies;
+  }
   std::size_t owned_count() const override { return state_.bodies.size(); }
   std::vector<double> sum_over_ranks(const std::vector<double>& local) const override { return local; }
   double max_over_ranks(double local) const override { return local; }

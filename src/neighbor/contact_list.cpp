@@ -431,6 +431,7 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
   for (std::size_t b = 0; b < bodies.size(); ++b) built_unwrapped_[b] = unwrapped_position(state.box, bodies, b);
   built_length_ = state.box.length;
   built_tilt_ = state.box.tilt_xy;
+  moves_.forget();
   ++builds_;
 }
 
@@ -470,7 +471,15 @@ bool ContactList::needs_rebuild(const SystemState& state) const {
   const double box_change = (state.box.length - built_length_).cwiseAbs().maxCoeff() +
                             std::abs(state.box.tilt_xy - built_tilt_);
   if (all_orientation_free(state.shapes)) {
+    // (Measured only when the bound since the last measurement could reach the skin; in a box
+    // that changed, every step.)
+    if (box_change == 0.0 && moves_.skip(skin_)) return false;
     const auto [first, second] = largest_two_centre_moves(state.box, bodies, built_unwrapped_, bodies.size());
+    if (box_change == 0.0) {
+      moves_.measured(first + second);
+    } else {
+      moves_.forget();
+    }
     return first + second + box_change > skin_;
   }
   // A pair closes by at most the sum of its two bodies' bounds (move_bound), so the two largest

@@ -26,6 +26,7 @@
 /// Scope: a build may be restricted to the pairs with at least one body in an `owned` mask (per
 /// slot); the other bodies are ghosts, present only as partners (src/parallel/).
 #include <cstdint>
+#include <numbers>
 #include <utility>
 #include <vector>
 
@@ -56,6 +57,52 @@ inline double move_bound(const Shape& shape, double centre_move, const Quat& ori
 std::pair<double, double> largest_two_centre_moves(const Box& box, const Bodies& bodies, const std::vector<Vec3>& built_at,
                                                    std::size_t count);
 
+/// A running upper bound on a measured centre move (one body's, or the sum of two bodies'),
+/// for centred spheres in an unchanged box: the last measurement plus, for each drift since,
+/// `terms` times sqrt(3) times the drift's largest coordinate move (a centre moves by at most
+/// sqrt(3) times its largest coordinate move). A rebuild test asks skip() first and measures
+/// only when the bound could reach its limit, so it decides exactly as if it had measured every
+/// step: it skips only where the measurement would have said "no rebuild".
+///
+/// Safety: skip() answers only after a drift was noted since the last test, and never after
+/// forget(); a caller that moves bodies otherwise (by hand, a box scaling) must forget(). A new
+/// list starts forgotten: its first test measures.
+///
+/// Rounding: a drift moves a coordinate x by dt v_k to within half an ulp of x, which
+/// add_drift adds (an ulp of `coordinate_scale`, the largest |x| in the box); a measurement is
+/// within a few ulps of the unwrapped positions (about 1e-12 after 1e4 box lengths of travel),
+/// which the margin of 1e-6 of the limit covers; after 1000 drifts it measures again.
+/// The largest |coordinate| of a point in the box (its rounding scale, for MoveBound).
+inline double coordinate_scale(const Box& box) {
+  return (box.lo.cwiseAbs() + box.length).maxCoeff() + std::abs(box.tilt_xy);
+}
+
+class MoveBound {
+ public:
+  explicit MoveBound(double terms) : terms_(terms) {}
+  void measured(double value) { base_ = value, growth_ = 0.0, drifts_ = 0, noted_ = false, known_ = true; }
+  void forget() { known_ = false; }
+  void add_drift(double largest_coordinate_move, double coordinate_scale) {
+    growth_ += std::numbers::sqrt3 * (largest_coordinate_move + 0x1p-52 * coordinate_scale);
+    ++drifts_;
+    noted_ = true;
+  }
+  /// True when the bound is known, a drift was noted since the last test, and the bound is
+  /// below `limit` by the margin (a measurement would be below too); then value() is the bound.
+  bool skip(double limit) {
+    if (!known_ || !noted_ || drifts_ >= 1000 || !(value() < limit * (1.0 - 1e-6))) return false;
+    noted_ = false;
+    return true;
+  }
+  double value() const { return base_ + terms_ * growth_; }
+
+ private:
+  double terms_;
+  double base_ = 0.0, growth_ = 0.0;
+  int drifts_ = 0;
+  bool noted_ = false, known_ = false;
+};
+
 class ContactList {
  public:
   explicit ContactList(double skin = 0.05) : skin_(skin) {}
@@ -73,6 +120,12 @@ class ContactList {
              std::int64_t carried_touch, const std::vector<char>* owned);
 
   bool needs_rebuild(const SystemState& state) const;
+  /// What moved the bodies since the last test (see MoveBound): a drift whose largest
+  /// coordinate move was `largest_coordinate_move` in `box`, or anything else (forget_moves).
+  void note_drift(double largest_coordinate_move, const Box& box) {
+    moves_.add_drift(largest_coordinate_move, coordinate_scale(box));
+  }
+  void forget_moves() { moves_.forget(); }
 
   /// Largest periodic reach the list needs: half the box must exceed it (checked at start-up).
   double required_reach(const SystemState& state) const;
@@ -107,6 +160,9 @@ class ContactList {
   std::vector<Quat> built_orientation_;
   Vec3 built_length_ = Vec3::Zero();
   double built_tilt_ = 0.0;
+  // Centred spheres' two largest moves since the build (first + second), bounded between
+  // measurements: a cache of needs_rebuild, which measures when the bound is not enough.
+  mutable MoveBound moves_{2.0};
   // Scratch of bin_pairs, kept between builds (no allocation per build).
   std::vector<int> bin_cell_, bin_start_, bin_slot_;
   std::vector<Vec3> bin_centre_, bin_x_;

@@ -326,15 +326,26 @@ void DistributedSimulation::mark_built() {
   for (std::size_t b = 0; b < owned_; ++b) built_unwrapped_[b] = unwrapped_position(state_.box, bodies, b);
   built_length_ = state_.box.length;
   built_tilt_ = state_.box.tilt_xy;
+  moves_.forget();
 }
 
-double DistributedSimulation::largest_displacement() const {
+double DistributedSimulation::largest_displacement(double box_change) {
   // ContactList's bound per body (move_bound), over the owned bodies; the vote takes twice the
   // largest (one number per rank travels with the refresh), where the serial list takes the two
   // largest: more rebuilds, the same forces.
   const Bodies& bodies = state_.bodies;
-  if (all_orientation_free(state_.shapes))
-    return largest_two_centre_moves(state_.box, bodies, built_unwrapped_, owned_).first;  // (the same bound)
+  if (all_orientation_free(state_.shapes)) {
+    // A bound below half the skin cannot make the vote rebuild, nor can it keep another rank's
+    // larger measured move from doing so: the vote decides as if every rank had measured.
+    if (box_change == 0.0 && moves_.skip(0.5 * settings_.skin)) return moves_.value();
+    const double largest = largest_two_centre_moves(state_.box, bodies, built_unwrapped_, owned_).first;
+    if (box_change == 0.0) {
+      moves_.measured(largest);
+    } else {
+      moves_.forget();
+    }
+    return largest;
+  }
   double largest = 0.0;
   for (std::size_t b = 0; b < owned_; ++b) {
     const double centre_move = (unwrapped_position(state_.box, bodies, b) - built_unwrapped_[b]).norm();
@@ -349,10 +360,12 @@ void DistributedSimulation::step(bool measure) {
   const double dt = settings_.dt;
   auto mark = std::chrono::steady_clock::now();
   kick(bodies, state_.shapes, 0.5 * dt, owned_);                     // 1
-  drift(bodies, state_.shapes, dt, settings_.rotation, owned_);      // 2
+  moves_.add_drift(drift(bodies, state_.shapes, dt, settings_.rotation, owned_), coordinate_scale(state_.box));  // 2
   state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;                // 3
   wrap_into_box(state_.box, bodies, owned_);
-  const double local_largest = largest_displacement();
+  const double box_change = (state_.box.length - built_length_).cwiseAbs().maxCoeff() +
+                            std::abs(state_.box.tilt_xy - built_tilt_);
+  const double local_largest = largest_displacement(box_change);
   counters_.integrate_seconds += seconds_since(mark);
   const std::int64_t evaluation = state_.step + 1;
 
@@ -395,8 +408,6 @@ void DistributedSimulation::step(bool measure) {
   const double neighbours_largest = unpack_refresh(listed_receive_, refresh_in_, bodies);
   if (vote_by_refresh) global_largest = std::max(local_largest, neighbours_largest);
   counters_.pack_seconds += seconds_since(mark);
-  const double box_change = (state_.box.length - built_length_).cwiseAbs().maxCoeff() +
-                            std::abs(state_.box.tilt_xy - built_tilt_);
   if (2.0 * global_largest + box_change > settings_.skin) {
     std::vector<ContactSpring> carried = list_.touching_springs(state_, frames_, state_.step);
     migrate(carried);
@@ -432,6 +443,7 @@ void DistributedSimulation::add_body_forces() { superdem::add_body_forces(state_
 void DistributedSimulation::scale_box(const Vec3& factor) {
   // On every body this rank holds: a ghost moves by the same arithmetic as its owner's copy,
   // so it stays identical to it.
+  moves_.forget();
   scale_box_affinely(state_, factor);
   check_box();
   check_decomposition(decomposition_.grid(), state_.box, state_.walls, ghost_width_);

@@ -92,8 +92,12 @@ class DistributedSimulation : public Engine {
   const Bodies& local_bodies() const override { return state_.bodies; }
   /// The owned bodies, slots [0, owned_count()), for protocols that change velocities or
   /// angular momenta between steps (FIRE, quenches); their ghost copies follow at the next
-  /// refresh. Positions change only through scale_box.
-  Bodies& mutable_local_bodies() override { return state_.bodies; }
+  /// refresh. Positions change only through scale_box (the rebuild vote measures again after
+  /// this call, as after scale_box: MoveBound).
+  Bodies& mutable_local_bodies() override {
+    moves_.forget();
+    return state_.bodies;
+  }
   /// Collective: per-entry sums over the ranks, added in rank order (the same bits on every
   /// rank), for protocols' global sums over owned bodies; and the largest value.
   std::vector<double> sum_over_ranks(const std::vector<double>& local) const override;
@@ -140,7 +144,9 @@ class DistributedSimulation : public Engine {
   void agree_listed_ghosts();
   void migrate(std::vector<ContactSpring>& carried);
   void mark_built();
-  double largest_displacement() const;
+  /// This rank's vote: its largest move bound since the build, or (centred spheres, an
+  /// unchanged box) MoveBound's bound when that stays below half the skin.
+  double largest_displacement(double box_change);
   void add_body_forces();
   ContactTotals evaluate_unchanged(std::vector<ContactRecord>* records) const;
   ContactTotals reduce(const ContactTotals& local) const;
@@ -186,6 +192,7 @@ class DistributedSimulation : public Engine {
   std::vector<Quat> built_orientation_;
   Vec3 built_length_ = Vec3::Zero();
   double built_tilt_ = 0.0;
+  MoveBound moves_{1.0};  ///< the owned centred spheres' largest move since the build
 
   mutable DistributedCounters counters_;
 };

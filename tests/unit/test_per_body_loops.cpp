@@ -1,7 +1,8 @@
 // The per-body loops of a step against their definitions: the kick (v += h F / m per shape,
 // however many shapes), the wrap into the box (positions inside, images counted, the unwrapped
 // position and the Lees-Edwards velocity kept), and the rebuild test of centred spheres (a
-// rebuild exactly when the two largest displacements together pass the skin).
+// rebuild exactly when the two largest displacements together pass the skin, and the bound
+// between its measurements deciding as the measurements would).
 #include <gtest/gtest.h>
 
 #include <random>
@@ -9,6 +10,7 @@
 #include "boundary/periodic.hpp"
 #include "dynamics/force_pass.hpp"
 #include "dynamics/integrator.hpp"
+#include "dynamics/simulation.hpp"
 #include "geometry/shape.hpp"
 #include "neighbor/contact_list.hpp"
 #include "neighbor/sphere_frames.hpp"
@@ -199,5 +201,83 @@ TEST(PerBodyLoops, TheCentredForcePassIsTheGeneralOneBitForBit) {
     SphereFrames frames;
     frames.layout(off);
     EXPECT_FALSE(frames.all_centred) << x;
+  }
+}
+
+TEST(PerBodyLoops, TheMoveBoundSkipsOnlyAfterANotedDriftAndBelowItsLimitsMargin) {
+  MoveBound bound(2.0);
+  EXPECT_FALSE(bound.skip(1.0));  // nothing measured yet
+  bound.measured(0.3);
+  EXPECT_FALSE(bound.skip(1.0));  // no drift noted since the measurement
+  bound.add_drift(0.1, 0.0);      // 0.3 + 2 sqrt(3) 0.1 = 0.6464
+  EXPECT_DOUBLE_EQ(bound.value(), 0.3 + 2.0 * std::sqrt(3.0) * 0.1);
+  EXPECT_FALSE(bound.skip(bound.value()));  // the margin: strictly below by 1e-6 of the limit
+  EXPECT_TRUE(bound.skip(0.65));
+  EXPECT_FALSE(bound.skip(0.65));  // each skip needs a new drift
+  bound.add_drift(0.0, 0.0);
+  bound.forget();
+  EXPECT_FALSE(bound.skip(0.65));
+  bound.measured(0.0);
+  for (int k = 0; k < 999; ++k) bound.add_drift(0.0, 0.0);
+  EXPECT_TRUE(bound.skip(1.0));
+  bound.add_drift(0.0, 0.0);  // the 1000th drift since the measurement: measure again
+  EXPECT_FALSE(bound.skip(1.0));
+}
+
+TEST(PerBodyLoops, TheListMeasuresMovesAfterItForgetsThem) {
+  // After a noted drift the list trusts the bound; a body moved by hand past the skin is seen
+  // only once the moves are forgotten (what every engine accessor that can move bodies does).
+  const double skin = 0.1;
+  SystemState s = random_spheres(100, 1, 12.0, 5);
+  SphereFrames frames;
+  frames.layout(s);
+  frames.update(s);
+  ContactList list(skin);
+  list.build(s, frames, -1);
+  ASSERT_FALSE(list.needs_rebuild(s));  // measured: nothing moved
+  list.note_drift(1e-4, s.box);
+  s.bodies.position[3].x() += 2.0 * skin;
+  EXPECT_FALSE(list.needs_rebuild(s));  // the bound said no move could reach the skin
+  list.forget_moves();
+  EXPECT_TRUE(list.needs_rebuild(s));
+}
+
+TEST(PerBodyLoops, RunsWithTheMoveBoundRebuildWhenMeasuringEveryStepWouldBitForBit) {
+  // A gas of spheres of one and of two sizes: once stepped with the bound, once with the list
+  // made to measure every step (mutable_state() forgets the bound). The same rebuilds on the
+  // same steps and the same end state, bit for bit.
+  for (int shapes : {1, 2}) {
+    // On a cubic lattice of spacing 16 / 7 (no sphere is wider than 1.5), jittered by 0.3.
+    SystemState start = random_spheres(300, shapes, 16.0, 9);
+    std::mt19937_64 rng(2);
+    std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+    for (std::size_t b = 0; b < start.bodies.size(); ++b) {
+      const double spacing = 16.0 / 7.0;
+      const Vec3 site(static_cast<double>(b % 7), static_cast<double>(b / 7 % 7), static_cast<double>(b / 49));
+      start.bodies.position[b] = (site + Vec3::Constant(0.5)) * spacing + Vec3(jitter(rng), jitter(rng), jitter(rng));
+      start.bodies.force[b].setZero();
+    }
+    SimulationSettings settings;
+    settings.dt = 2e-4;
+    Simulation bounded(start, settings), measured(start, settings);
+    std::vector<std::int64_t> builds_bounded, builds_measured;
+    for (int step = 0; step < 2000; ++step) {
+      bounded.step();
+      (void)measured.mutable_state();
+      measured.step();
+      if (bounded.list_builds() != static_cast<std::int64_t>(builds_bounded.size()) + 1)
+        builds_bounded.push_back(step);
+      if (measured.list_builds() != static_cast<std::int64_t>(builds_measured.size()) + 1)
+        builds_measured.push_back(step);
+    }
+    ASSERT_GT(builds_measured.size(), 5u) << "the gas must rebuild for the test to mean anything";
+    EXPECT_EQ(builds_bounded, builds_measured) << shapes << " shapes";
+    const Bodies& a = bounded.state().bodies;
+    const Bodies& b = measured.state().bodies;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      ASSERT_EQ(a.position[k], b.position[k]) << "body " << k;
+      ASSERT_EQ(a.velocity[k], b.velocity[k]) << "body " << k;
+      ASSERT_EQ(a.angular_momentum[k], b.angular_momentum[k]) << "body " << k;
+    }
   }
 }
