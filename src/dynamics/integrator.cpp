@@ -108,23 +108,18 @@ Quat rotate_free(const Shape& shape, const Quat& q, const Vec3& angular_momentum
 double drift(Bodies& bodies, const std::vector<Shape>& shapes, double dt, RotationScheme scheme, std::size_t count) {
   const std::size_t n = std::min(count, bodies.size());
   // The centres as one flat array of 3n doubles (whole vectors; the same bits as per body),
-  // then the turns, unless no shape turns. Eight lanes keep the largest |v_k| (branch-free);
-  // the move is dt times the largest, computed apart so that x's update is untouched.
+  // then the turns, unless no shape turns. Then the largest |v_k| over the same array, in 32
+  // lanes: four independent vectors of maxima (one is a chain of dependent maxima, 1 us for
+  // 2048 bodies), in a loop of its own (folded into the update, it kept that from vectorising).
   double* __restrict x = bodies.position.data()->data();
   const double* __restrict v = bodies.velocity.data()->data();
-  constexpr std::size_t width = 8;
+  for (std::size_t k = 0; k < 3 * n; ++k) x[k] += dt * v[k];
+  constexpr std::size_t width = 32;
   double fastest[width] = {};
   std::size_t k = 0;
-  for (; k + width <= 3 * n; k += width) {
-    for (std::size_t l = 0; l < width; ++l) {
-      x[k + l] += dt * v[k + l];
-      fastest[l] = std::max(fastest[l], std::abs(v[k + l]));
-    }
-  }
-  for (; k < 3 * n; ++k) {
-    x[k] += dt * v[k];
-    fastest[0] = std::max(fastest[0], std::abs(v[k]));
-  }
+  for (; k + width <= 3 * n; k += width)
+    for (std::size_t l = 0; l < width; ++l) fastest[l] = std::max(fastest[l], std::abs(v[k + l]));
+  for (; k < 3 * n; ++k) fastest[0] = std::max(fastest[0], std::abs(v[k]));
   const double largest_move = std::abs(dt) * *std::max_element(fastest, fastest + width);
   if (all_orientation_free(shapes)) return largest_move;
   for (std::size_t b = 0; b < n; ++b) {
