@@ -384,10 +384,12 @@ void DistributedSimulation::step(bool measure) {
   PendingExchange pending;
   pending.start(comm_, neighbours_, refresh_out_, refresh_in_, tag_refresh, counters_.refresh);
   counters_.pack_seconds += seconds_since(mark);
-  // 5 (owned), in chunks with a progress poll between them: above the eager limit a message
+  // 5 (owned), in four chunks with a progress poll after each: above the eager limit a message
   // moves only inside MPI calls (see mpi_session.hpp), so without the polls the refresh and the
-  // vote would start moving only when this rank waits for them.
-  constexpr std::size_t chunk = 32;
+  // vote would start moving only when this rank waits for them. (A poll costs about 25 ns: one
+  // every 32 bodies was 5% of a 2-rank dilute sphere step; four give a large message as many
+  // chances to move, and no scene got slower, docs/parallel.md.)
+  const std::size_t chunk = std::max<std::size_t>(32, (owned_ + 3) / 4);
   bool arrived = false;
   int voted = vote_by_refresh ? 1 : 0;
   for (std::size_t begin = 0; begin < owned_; begin += chunk) {
