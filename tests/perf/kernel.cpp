@@ -203,7 +203,16 @@ int main(int argc, char** argv) {
     const double frame_time = time_per_call(repeats, steps, [] {}, [&] {
       frames_copy.update_listed(state, 0, state.bodies.size(), list.listed_spheres);
     });
-    const double rebuild_test = time_per_call(repeats, steps, [] {}, [&] { (void)list.needs_rebuild(state); });
+    // The rebuild test as a step runs it: after a drift of this state's largest coordinate move,
+    // so that centred spheres measure only when MoveBound could reach the skin (with positions
+    // fixed, less often than in a run, where the measured moves grow: 3% against 9% of the
+    // dilute-sphere steps).
+    double largest_move = 0.0;
+    for (const Vec3& v : state.bodies.velocity) largest_move = std::max(largest_move, settings.dt * v.cwiseAbs().maxCoeff());
+    const double rebuild_test = time_per_call(repeats, steps, [] {}, [&] {
+      list.note_drift(largest_move, state.box);
+      (void)list.needs_rebuild(state);
+    });
     const std::int64_t build_calls = std::max<std::int64_t>(3, steps / 50);
     ContactList rebuilt = list;
     const double one_build = time_per_call(repeats, build_calls, [] {}, [&] { rebuilt.build(state, frames, state.step); });
@@ -227,7 +236,8 @@ int main(int argc, char** argv) {
   }
   std::printf("# step: whole Simulation::step; kernel: compute_forces alone on the last step's list; x = step / kernel.\n"
               "# scan*: replica of the kernel's candidate loop (branch vectors + distance test), law* = kernel - scan*.\n"
-              "# builds: one list build times builds per step (b/step); other = step - every part timed.\n"
+              "# rebld?: the rebuild test after a drift (centred spheres measure only when the move bound could reach\n"
+              "#   the skin); builds: one list build times builds per step (b/step); other = step - every part timed.\n"
               "# guard%%: one RuntimeGuard::check (checks, energy, snapshot) every 100 steps, in %% of the step.\n");
   return 0;
 }
