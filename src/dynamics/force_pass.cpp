@@ -126,9 +126,14 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   const std::vector<char>* owned = options.owned;
   Bodies& bodies = state.bodies;
   const Box& box = state.box;
-  // (Flat arrays of doubles: whole-vector stores.)
-  std::fill_n(bodies.force.data()->data(), 3 * bodies.size(), 0.0);
-  std::fill_n(bodies.torque.data()->data(), 3 * bodies.size(), 0.0);
+  // (Flat arrays of doubles: whole-vector stores; or, when few bodies were forced, those.)
+  ForcedBodies* forced = options.forced;
+  if (forced && !forced->all) {
+    for (const std::int32_t b : forced->slots) bodies.force[b].setZero(), bodies.torque[b].setZero();
+  } else {
+    std::fill_n(bodies.force.data()->data(), 3 * bodies.size(), 0.0);
+    std::fill_n(bodies.torque.data()->data(), 3 * bodies.size(), 0.0);
+  }
   ContactTotals totals;
   totals.wall_force.assign(state.walls.size(), Vec3::Zero());
   const bool contact_point = params.lever_arm == LeverArm::contact_point;
@@ -255,14 +260,17 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         last_pair = p;
       }
     }
+    return n_hit;
   };
+  std::size_t n_touching = 0;
   if (uniform) {
-    passes.template operator()<true, true>();
+    n_touching = passes.template operator()<true, true>();
   } else if (frames.all_centred) {
-    passes.template operator()<true, false>();
+    n_touching = passes.template operator()<true, false>();
   } else {
-    passes.template operator()<false, false>();
+    n_touching = passes.template operator()<false, false>();
   }
+  std::vector<std::int32_t> wall_bodies;  // (bodies with a wall contact, for `forced`)
 
   // Walls: every contact sphere of a body whose bounding sphere reaches the plane.
   for (std::size_t w = 0; w < state.walls.size(); ++w) {
@@ -292,6 +300,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
                                      update, normal_force);
         bodies.force[body] += f;
         bodies.torque[body] += g.lever_i.cross(f);
+        if (forced) wall_bodies.push_back(static_cast<std::int32_t>(body));
         totals.wall_force[w] -= f;
         if (options.records)
           options.records->push_back({static_cast<int>(body), -1 - static_cast<int>(w), frames.sphere_in_shape[k], -1,
@@ -306,6 +315,25 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   // Forget wall springs that did not touch now (they would restart from zero anyway).
   if (!state.walls.empty()) {
     std::erase_if(wall_contacts.entries, [&](const auto& e) { return e.second.last_touch != evaluation; });
+  }
+  // The bodies forced now, listed when they must be few (at most two per contact).
+  if (forced) {
+    const std::size_t n = bodies.size();
+    forced->all = 8 * (2 * n_touching + wall_bodies.size()) >= n;
+    forced->slots.clear();
+    if (!forced->all) {
+      std::vector<unsigned char>& mark = forced->mark;
+      if (mark.size() != n) mark.assign(n, 0);
+      const auto put = [&](std::int32_t b) {
+        if (!mark[b]) mark[b] = 1, forced->slots.push_back(b);
+      };
+      for (std::size_t k = 0; k < n_touching; ++k) {
+        const BodyPair& bp = list.body_pairs[list.pair_of[touching[k]]];
+        put(bp.i), put(bp.j);
+      }
+      for (const std::int32_t b : wall_bodies) put(b);
+      for (const std::int32_t b : forced->slots) mark[b] = 0;
+    }
   }
   return totals;
 }

@@ -82,6 +82,16 @@ struct ContactRecord {
   Vec3 lever_i = Vec3::Zero();            ///< from X_i to where the force acts
 };
 
+/// Which bodies may hold a nonzero force or torque (slots, each once), when few do: a gas's
+/// pass then zeroes only last pass's bodies, and the kicks visit only these (Simulation). A
+/// body outside holds exactly +0 force and torque, so skipping it changes no bit of a kick
+/// (v + h (+0) / m is v, save that it would turn a velocity component of -0 into +0).
+struct ForcedBodies {
+  bool all = true;                  ///< unknown, or too many to list: every body
+  std::vector<std::int32_t> slots;  ///< when !all
+  std::vector<unsigned char> mark;  ///< scratch, one per body (all zero between passes)
+};
+
 struct ForcePassOptions {
   bool update_springs = true;
   bool observe = false;
@@ -91,6 +101,9 @@ struct ForcePassOptions {
   /// and records only when body i (the smaller id) is owned, so that summing the totals of all
   /// ranks counts every contact once. Forces on bodies that are not owned are not meaningful.
   const std::vector<char>* owned = nullptr;
+  /// In: the bodies whose force or torque may be nonzero now (null or all: every body); out:
+  /// those after this pass, listed when they are fewer than an eighth of the bodies.
+  ForcedBodies* forced = nullptr;
 };
 
 /// Zeroes the bodies' forces and torques and accumulates all contact forces. `evaluation` tags

@@ -8,8 +8,17 @@
 
 namespace superdem {
 
-void kick(Bodies& bodies, const std::vector<Shape>& shapes, double h, std::size_t count) {
+void kick(Bodies& bodies, const std::vector<Shape>& shapes, double h, std::size_t count,
+          const std::vector<std::int32_t>* only) {
   const std::size_t n = std::min(count, bodies.size());
+  if (only) {
+    for (const std::int32_t b : *only) {
+      if (static_cast<std::size_t>(b) >= n) continue;
+      bodies.velocity[b] += (h * (1.0 / shapes[bodies.shape[b]].mass())) * bodies.force[b];
+      bodies.angular_momentum[b] += h * bodies.torque[b];
+    }
+    return;
+  }
   if (shapes.size() == 1) {
     // One shape: every body has the same h/m, and the arrays are flat arrays of 3n doubles
     // updated by whole vectors (the same arithmetic per component, so the same bits). The

@@ -8,6 +8,9 @@
 /// conserves it exactly); each sub-rotation is exact, so q stays a unit quaternion to
 /// rounding (renormalised once per drift); bodies with equal principal moments rotate by the
 /// exact exponential map, exp(omega dt), with no splitting error.
+#include <cstdint>
+#include <vector>
+
 #include "state/system_state.hpp"
 
 namespace superdem {
@@ -22,8 +25,11 @@ enum class RotationScheme {
 /// Every body, or the first `count` slots (the parallel engine keeps its owned bodies first).
 inline constexpr std::size_t all_bodies = static_cast<std::size_t>(-1);
 
-/// v += h F / M and L += h T for every body (or the first `count`).
-void kick(Bodies& bodies, const std::vector<Shape>& shapes, double h, std::size_t count = all_bodies);
+/// v += h F / M and L += h T for every body (or the first `count`); or, given `only`, for
+/// those slots (the only bodies with a nonzero force or torque: ForcedBodies), by the same
+/// arithmetic.
+void kick(Bodies& bodies, const std::vector<Shape>& shapes, double h, std::size_t count = all_bodies,
+          const std::vector<std::int32_t>* only = nullptr);
 
 /// x += dt v and the orientation by the rotation scheme (every body, or the first `count`).
 /// Returns the largest coordinate move, max |dt v_k| over the bodies' velocity components (for

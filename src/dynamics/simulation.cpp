@@ -35,7 +35,9 @@ Simulation::Simulation(SystemState state, SimulationSettings settings)
 void Simulation::step(bool measure) {
   Bodies& bodies = state_.bodies;
   const double dt = settings_.dt;
-  kick(bodies, state_.shapes, 0.5 * dt);                     // 1
+  // (The kicks visit only the bodies with a force or torque when the last pass listed them.)
+  const std::vector<std::int32_t>* only = forced_.all ? nullptr : &forced_.slots;
+  kick(bodies, state_.shapes, 0.5 * dt, all_bodies, only);   // 1
   list_.note_drift(drift(bodies, state_.shapes, dt, settings_.rotation), state_.box);  // 2
   state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;        // 3 (homogeneous shear)
   wrap_into_box(state_.box, bodies);
@@ -47,10 +49,12 @@ void Simulation::step(bool measure) {
     frames_.update_listed(state_, 0, bodies.size(), list_.listed_spheres);  // 5: what the list reads
   }
   ContactTotals totals = compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, dt, evaluation,
-                                        {.update_springs = true, .observe = measure}, scratch_);  // 6
+                                        {.update_springs = true, .observe = measure, .forced = &forced_},
+                                        scratch_);  // 6
   if (measure) last_totals_ = std::move(totals);
   add_body_forces();
-  kick(bodies, state_.shapes, 0.5 * dt);                     // 7
+  only = forced_.all ? nullptr : &forced_.slots;
+  kick(bodies, state_.shapes, 0.5 * dt, all_bodies, only);   // 7
   state_.step = evaluation;
   state_.time += dt;
 }
@@ -84,7 +88,10 @@ void scale_box_affinely(SystemState& state, const Vec3& factor) {
   for (Wall& w : state.walls) w.point = centre + (w.point - centre).cwiseProduct(factor);
 }
 
-void Simulation::add_body_forces() { superdem::add_body_forces(state_, settings_, state_.bodies.size()); }
+void Simulation::add_body_forces() {
+  superdem::add_body_forces(state_, settings_, state_.bodies.size());
+  if (settings_.gravity != Vec3::Zero() || settings_.drag_time > 0.0) forced_.all = true;  // (every body)
+}
 
 void Simulation::scale_box(const Vec3& factor) {
   list_.forget_moves();

@@ -108,8 +108,9 @@ class Simulation : public Engine {
   std::vector<ContactRecord> contacts() const override;
 
   const SystemState& state() const { return state_; }
-  SystemState& mutable_state() {  // (the caller may move bodies: the list measures again)
+  SystemState& mutable_state() {  // (the caller may move or push bodies: measured again)
     list_.forget_moves();
+    forced_.all = true;
     return state_;
   }
   const SimulationSettings& settings() const override { return settings_; }
@@ -126,6 +127,7 @@ class Simulation : public Engine {
   const Bodies& local_bodies() const override { return state_.bodies; }
   Bodies& mutable_local_bodies() override {  // (as mutable_state)
     list_.forget_moves();
+    forced_.all = true;
     return state_.bodies;
   }
   std::size_t owned_count() const override { return state_.bodies.size(); }
@@ -141,6 +143,7 @@ class Simulation : public Engine {
   std::size_t candidate_pairs() const override { return list_.sphere_a.size(); }
   std::uint64_t draw_random() override { return state_.rng(); }
   const ContactList& contact_list() const { return list_; }
+  const ForcedBodies& forced_bodies() const { return forced_; }
   const SphereFrames& frames() const { return frames_; }
 
  private:
@@ -153,6 +156,7 @@ class Simulation : public Engine {
   SphereFrames frames_;
   ContactList list_;
   WallContacts wall_contacts_;
+  ForcedBodies forced_;  ///< the bodies the last force pass pushed, if few (kicks; next zeroing)
   mutable ForceScratch scratch_;
   // The copies evaluate_unchanged measures on, kept between calls: assigning into them reuses
   // their memory (a fresh copy per call allocated and page-faulted the whole list and state:

@@ -242,10 +242,11 @@ TEST(PerBodyLoops, TheListMeasuresMovesAfterItForgetsThem) {
   EXPECT_TRUE(list.needs_rebuild(s));
 }
 
-TEST(PerBodyLoops, RunsWithTheMoveBoundRebuildWhenMeasuringEveryStepWouldBitForBit) {
-  // A gas of spheres of one and of two sizes: once stepped with the bound, once with the list
-  // made to measure every step (mutable_state() forgets the bound). The same rebuilds on the
-  // same steps and the same end state, bit for bit.
+TEST(PerBodyLoops, AGasRunWithTheMoveBoundAndSparseKicksIsTheMeasuredDenseRunBitForBit) {
+  // A gas of spheres of one and of two sizes: once stepped as it comes (the move bound skips
+  // rebuild tests, the kicks and zeroing visit only the bodies in contact), once with every
+  // step measured and dense (mutable_state() forgets the bound and the forced bodies). The
+  // same rebuilds on the same steps and the same end state, bit for bit.
   for (int shapes : {1, 2}) {
     // On a cubic lattice of spacing 16 / 7 (no sphere is wider than 1.5), jittered by 0.3.
     SystemState start = random_spheres(300, shapes, 16.0, 9);
@@ -261,8 +262,11 @@ TEST(PerBodyLoops, RunsWithTheMoveBoundRebuildWhenMeasuringEveryStepWouldBitForB
     settings.dt = 2e-4;
     Simulation bounded(start, settings), measured(start, settings);
     std::vector<std::int64_t> builds_bounded, builds_measured;
+    int sparse_steps = 0;
+    std::size_t pushed = 0;
     for (int step = 0; step < 2000; ++step) {
       bounded.step();
+      if (!bounded.forced_bodies().all) ++sparse_steps, pushed += bounded.forced_bodies().slots.size();
       (void)measured.mutable_state();
       measured.step();
       if (bounded.list_builds() != static_cast<std::int64_t>(builds_bounded.size()) + 1)
@@ -271,6 +275,8 @@ TEST(PerBodyLoops, RunsWithTheMoveBoundRebuildWhenMeasuringEveryStepWouldBitForB
         builds_measured.push_back(step);
     }
     ASSERT_GT(builds_measured.size(), 5u) << "the gas must rebuild for the test to mean anything";
+    EXPECT_GT(sparse_steps, 1000) << "the kicks must have been sparse on most steps";
+    EXPECT_GT(pushed, 0u) << "and some bodies in contact";
     EXPECT_EQ(builds_bounded, builds_measured) << shapes << " shapes";
     const Bodies& a = bounded.state().bodies;
     const Bodies& b = measured.state().bodies;
