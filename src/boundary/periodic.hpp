@@ -34,6 +34,18 @@ class PeriodicImages {
     return d;
   }
 
+  /// Whether every axis is periodic; then minimum_image_periodic(d) is minimum_image(d), bit for
+  /// bit, without its three tests (a loop over pairs runs branch-free).
+  bool all_periodic() const { return periodic_[0] && periodic_[1] && periodic_[2]; }
+  Vec3 minimum_image_periodic(Vec3 d) const {
+    const double ny = std::nearbyint(d.y() * inverse_.y());
+    d.y() -= ny * length_.y();
+    d.x() -= ny * tilt_;
+    d.x() -= std::nearbyint(d.x() * inverse_.x()) * length_.x();
+    d.z() -= std::nearbyint(d.z() * inverse_.z()) * length_.z();
+    return d;
+  }
+
   /// Number of +y images between the raw difference and its minimum image (for the velocity
   /// jump across a sheared boundary: the +y image moves at tilt_xy_rate in x).
   double y_image_shift(const Vec3& d) const {

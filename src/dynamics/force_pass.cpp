@@ -150,11 +150,18 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   // Only a sheared box moves an image relative to its body; elsewhere the jump is zero and is
   // neither computed nor read.
   const bool sheared = box.tilt_xy_rate != 0.0;
-  for (std::size_t p = 0; p < n_pairs; ++p) {
-    const BodyPair& bp = list.body_pairs[p];
-    const Vec3 raw = bodies.position[bp.i] - bodies.position[bp.j];
-    branch[p] = images.minimum_image(raw);
-    if (sheared) image_velocity[p] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
+  if (images.all_periodic() && !sheared) {  // (the usual box: a loop without branches)
+    for (std::size_t p = 0; p < n_pairs; ++p) {
+      const BodyPair& bp = list.body_pairs[p];
+      branch[p] = images.minimum_image_periodic(bodies.position[bp.i] - bodies.position[bp.j]);
+    }
+  } else {
+    for (std::size_t p = 0; p < n_pairs; ++p) {
+      const BodyPair& bp = list.body_pairs[p];
+      const Vec3 raw = bodies.position[bp.i] - bodies.position[bp.j];
+      branch[p] = images.minimum_image(raw);
+      if (sheared) image_velocity[p] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
+    }
   }
 
   // Pass 1: which candidates touch (a tight loop over the whole list).

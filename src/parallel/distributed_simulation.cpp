@@ -359,7 +359,9 @@ void DistributedSimulation::step(bool measure) {
   Bodies& bodies = state_.bodies;
   const double dt = settings_.dt;
   auto mark = std::chrono::steady_clock::now();
-  kick(bodies, state_.shapes, 0.5 * dt, owned_);                     // 1
+  // (The kicks visit only the bodies with a force or torque when the last pass listed them.)
+  const std::vector<std::int32_t>* only = forced_.all ? nullptr : &forced_.slots;
+  kick(bodies, state_.shapes, 0.5 * dt, owned_, only);               // 1
   moves_.add_drift(drift(bodies, state_.shapes, dt, settings_.rotation, owned_), coordinate_scale(state_.box));  // 2
   state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;                // 3
   wrap_into_box(state_.box, bodies, owned_);
@@ -412,6 +414,7 @@ void DistributedSimulation::step(bool measure) {
   counters_.pack_seconds += seconds_since(mark);
   if (2.0 * global_largest + box_change > settings_.skin) {
     std::vector<ContactSpring> carried = list_.touching_springs(state_, frames_, state_.step);
+    forced_.all = true;  // (migration and the new ghosts move bodies between slots)
     migrate(carried);
     select_ghosts();
     counters_.migrate_seconds += seconds_since(mark);
@@ -427,20 +430,25 @@ void DistributedSimulation::step(bool measure) {
     counters_.frames_seconds += seconds_since(mark);
   }
   ContactTotals totals = compute_forces(state_, frames_, list_, wall_contacts_, settings_.contact, dt, evaluation,
-                                        {.update_springs = true, .observe = measure, .owned = &owned_mask_},
+                                        {.update_springs = true, .observe = measure, .owned = &owned_mask_,
+                                         .forced = &forced_},
                                         scratch_);                   // 6
   counters_.force_seconds += seconds_since(mark);
   if (measure) last_totals_ = reduce(totals);
   seconds_since(mark);
   add_body_forces();
-  kick(bodies, state_.shapes, 0.5 * dt, owned_);                     // 7
+  only = forced_.all ? nullptr : &forced_.slots;
+  kick(bodies, state_.shapes, 0.5 * dt, owned_, only);               // 7
   state_.step = evaluation;
   state_.time += dt;
   ++counters_.steps;
   counters_.integrate_seconds += seconds_since(mark);
 }
 
-void DistributedSimulation::add_body_forces() { superdem::add_body_forces(state_, settings_, owned_); }
+void DistributedSimulation::add_body_forces() {
+  superdem::add_body_forces(state_, settings_, owned_);
+  if (settings_.gravity != Vec3::Zero() || settings_.drag_time > 0.0) forced_.all = true;  // (every body)
+}
 
 void DistributedSimulation::scale_box(const Vec3& factor) {
   // On every body this rank holds: a ghost moves by the same arithmetic as its owner's copy,

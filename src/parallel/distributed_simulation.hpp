@@ -96,6 +96,7 @@ class DistributedSimulation : public Engine {
   /// this call, as after scale_box: MoveBound).
   Bodies& mutable_local_bodies() override {
     moves_.forget();
+    forced_.all = true;
     return state_.bodies;
   }
   /// Collective: per-entry sums over the ranks, added in rank order (the same bits on every
@@ -180,6 +181,7 @@ class DistributedSimulation : public Engine {
   ContactList list_;
   WallContacts wall_contacts_;
   mutable ForceScratch scratch_;
+  ForcedBodies forced_;  ///< the bodies (owned and ghosts) the last force pass pushed, if few
   // The copies evaluate_unchanged measures on, kept between calls: assigning into them reuses
   // their memory (a fresh copy per call allocated and page-faulted the whole list and state:
   // 0.4-0.9 ms of the guard's 1 ms check on the 2,048-sphere gas, against 60 us when reused).

@@ -168,10 +168,17 @@ int main(int argc, char** argv) {
         [&] {
           const PeriodicImages images(state.box);
           const bool sheared = state.box.tilt_xy_rate != 0.0;
-          for (std::size_t p = 0; p < list.body_pairs.size(); ++p) {
-            const Vec3 raw = state.bodies.position[list.body_pairs[p].i] - state.bodies.position[list.body_pairs[p].j];
-            branch[p] = images.minimum_image(raw);
-            if (sheared) image_velocity[p] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
+          if (images.all_periodic() && !sheared) {
+            for (std::size_t p = 0; p < list.body_pairs.size(); ++p) {
+              const BodyPair& bp = list.body_pairs[p];
+              branch[p] = images.minimum_image_periodic(state.bodies.position[bp.i] - state.bodies.position[bp.j]);
+            }
+          } else {
+            for (std::size_t p = 0; p < list.body_pairs.size(); ++p) {
+              const Vec3 raw = state.bodies.position[list.body_pairs[p].i] - state.bodies.position[list.body_pairs[p].j];
+              branch[p] = images.minimum_image(raw);
+              if (sheared) image_velocity[p] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
+            }
           }
           if (hits.size() < list.sphere_a.size()) hits.resize(list.sphere_a.size());
           std::int32_t* hit = hits.data();
