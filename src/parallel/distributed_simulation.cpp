@@ -287,8 +287,17 @@ void DistributedSimulation::migrate(std::vector<ContactSpring>& carried) {
   }
   const std::vector<Buffer> in = exchange(comm_, neighbours_, out, tag_migration, counters_.migration);
   bool any_lost = lost != 0;
-  for (std::size_t k = 0; k < n; ++k) any_lost = any_lost || Unpacker(in[k]).get<std::int32_t>() != 0;
+  bool arrivals = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    Unpacker u(in[k]);
+    any_lost = any_lost || u.get<std::int32_t>() != 0;
+    for (int count = 0; count < 3; ++count) arrivals = arrivals || u.get<std::int64_t>() != 0;
+  }
   if (flag_in_messages && any_lost) throw_lost();
+  // Nothing left and nothing came (most rebuilds of a gas split in two): the owned bodies stay
+  // as they are, in id order; select_ghosts drops the ghosts after them.
+  const bool departures = std::any_of(destination.begin(), destination.end(), [](int d) { return d >= 0; });
+  if (!departures && !arrivals) return;
 
   // The bodies that stay and those that arrive, in id order.
   Bodies kept;
@@ -308,6 +317,11 @@ void DistributedSimulation::migrate(std::vector<ContactSpring>& carried) {
       const auto last_touch = u.get<std::int64_t>();
       wall_contacts_.entries[{body, sphere, wall}] = {spring, last_touch};
     }
+  }
+  if (!arrivals) {  // (the bodies that stay are in id order already)
+    bodies = std::move(kept);
+    owned_ = bodies.size();
+    return;
   }
   std::vector<std::size_t> order(kept.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
