@@ -90,6 +90,8 @@ struct ForcedBodies {
   bool all = true;                  ///< unknown, or too many to list: every body
   std::vector<std::int32_t> slots;  ///< when !all
   std::vector<unsigned char> mark;  ///< scratch, one per body (all zero between passes)
+  /// The slots for kick(): null when every body is to be visited.
+  const std::vector<std::int32_t>* listed() const { return all ? nullptr : &slots; }
 };
 
 struct ForcePassOptions {

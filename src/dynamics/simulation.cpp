@@ -36,8 +36,7 @@ void Simulation::step(bool measure) {
   Bodies& bodies = state_.bodies;
   const double dt = settings_.dt;
   // (The kicks visit only the bodies with a force or torque when the last pass listed them.)
-  const std::vector<std::int32_t>* only = forced_.all ? nullptr : &forced_.slots;
-  kick(bodies, state_.shapes, 0.5 * dt, all_bodies, only);   // 1
+  kick(bodies, state_.shapes, 0.5 * dt, all_bodies, forced_.listed());  // 1
   list_.note_drift(drift(bodies, state_.shapes, dt, settings_.rotation), state_.box);  // 2
   state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;        // 3 (homogeneous shear)
   wrap_into_box(state_.box, bodies);
@@ -53,8 +52,7 @@ void Simulation::step(bool measure) {
                                         scratch_);  // 6
   if (measure) last_totals_ = std::move(totals);
   add_body_forces();
-  only = forced_.all ? nullptr : &forced_.slots;
-  kick(bodies, state_.shapes, 0.5 * dt, all_bodies, only);   // 7
+  kick(bodies, state_.shapes, 0.5 * dt, all_bodies, forced_.listed());  // 7
   state_.step = evaluation;
   state_.time += dt;
 }
@@ -65,7 +63,7 @@ KineticEnergy global_kinetic_energy(const Engine& engine) {
   return {sum[0], sum[1]};
 }
 
-void add_body_forces(SystemState& state, const SimulationSettings& settings, std::size_t count) {
+bool add_body_forces(SystemState& state, const SimulationSettings& settings, std::size_t count) {
   Bodies& bodies = state.bodies;
   if (settings.gravity != Vec3::Zero())
     for (std::size_t b = 0; b < count; ++b) bodies.force[b] += state.shapes[bodies.shape[b]].mass() * settings.gravity;
@@ -77,6 +75,7 @@ void add_body_forces(SystemState& state, const SimulationSettings& settings, std
       bodies.torque[b] -= rate * bodies.angular_momentum[b];
     }
   }
+  return settings.gravity != Vec3::Zero() || settings.drag_time > 0.0;
 }
 
 void scale_box_affinely(SystemState& state, const Vec3& factor) {
@@ -89,8 +88,7 @@ void scale_box_affinely(SystemState& state, const Vec3& factor) {
 }
 
 void Simulation::add_body_forces() {
-  superdem::add_body_forces(state_, settings_, state_.bodies.size());
-  if (settings_.gravity != Vec3::Zero() || settings_.drag_time > 0.0) forced_.all = true;  // (every body)
+  if (superdem::add_body_forces(state_, settings_, state_.bodies.size())) forced_.all = true;
 }
 
 void Simulation::scale_box(const Vec3& factor) {

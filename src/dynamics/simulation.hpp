@@ -85,7 +85,8 @@ class Engine {
 KineticEnergy global_kinetic_energy(const Engine& engine);
 
 /// Gravity and the viscous drag of `settings` on the first `count` bodies (the owned ones).
-void add_body_forces(SystemState& state, const SimulationSettings& settings, std::size_t count);
+/// Returns whether it pushed them (either is on): then every body has a force (ForcedBodies).
+bool add_body_forces(SystemState& state, const SimulationSettings& settings, std::size_t count);
 /// Deforms the box affinely by `factor` per axis about its centre, moving every body centre
 /// and wall with it (LAMMPS fix deform remap x); velocities are left as they are.
 void scale_box_affinely(SystemState& state, const Vec3& factor);

@@ -473,14 +473,11 @@ bool ContactList::needs_rebuild(const SystemState& state) const {
   if (all_orientation_free(state.shapes)) {
     // (Measured only when the bound since the last measurement could reach the skin; in a box
     // that changed, every step.)
-    if (box_change == 0.0 && moves_.skip(skin_)) return false;
-    const auto [first, second] = largest_two_centre_moves(state.box, bodies, built_unwrapped_, bodies.size());
-    if (box_change == 0.0) {
-      moves_.measured(first + second);
-    } else {
-      moves_.forget();
-    }
-    return first + second + box_change > skin_;
+    const double moves = moves_.bound_or_measure(box_change == 0.0, skin_, [&] {
+      const auto [first, second] = largest_two_centre_moves(state.box, bodies, built_unwrapped_, bodies.size());
+      return first + second;
+    });
+    return moves + box_change > skin_;
   }
   // A pair closes by at most the sum of its two bodies' bounds (move_bound), so the two largest
   // bounds of different bodies decide.

@@ -57,6 +57,11 @@ inline double move_bound(const Shape& shape, double centre_move, const Quat& ori
 std::pair<double, double> largest_two_centre_moves(const Box& box, const Bodies& bodies, const std::vector<Vec3>& built_at,
                                                    std::size_t count);
 
+/// The largest |coordinate| of a point in the box (its rounding scale, for MoveBound).
+inline double coordinate_scale(const Box& box) {
+  return (box.lo.cwiseAbs() + box.length).maxCoeff() + std::abs(box.tilt_xy);
+}
+
 /// A running upper bound on a measured centre move (one body's, or the sum of two bodies'),
 /// for centred spheres in an unchanged box: the last measurement plus, for each drift since,
 /// `terms` times sqrt(3) times the drift's largest coordinate move (a centre moves by at most
@@ -72,11 +77,6 @@ std::pair<double, double> largest_two_centre_moves(const Box& box, const Bodies&
 /// add_drift adds (an ulp of `coordinate_scale`, the largest |x| in the box); a measurement is
 /// within a few ulps of the unwrapped positions (about 1e-12 after 1e4 box lengths of travel),
 /// which the margin of 1e-6 of the limit covers; after 1000 drifts it measures again.
-/// The largest |coordinate| of a point in the box (its rounding scale, for MoveBound).
-inline double coordinate_scale(const Box& box) {
-  return (box.lo.cwiseAbs() + box.length).maxCoeff() + std::abs(box.tilt_xy);
-}
-
 class MoveBound {
  public:
   explicit MoveBound(double terms) : terms_(terms) {}
@@ -95,6 +95,20 @@ class MoveBound {
     return true;
   }
   double value() const { return base_ + terms_ * growth_; }
+  /// What a rebuild test compares with its limit: the bound when skip(limit) allows it in an
+  /// unchanged box, else `measure()`, remembered as the new base (forgotten in a box that
+  /// changed, where the measurement carries the box's own change).
+  template <class Measure>
+  double bound_or_measure(bool box_unchanged, double limit, Measure&& measure) {
+    if (box_unchanged && skip(limit)) return value();
+    const double measurement = measure();
+    if (box_unchanged) {
+      measured(measurement);
+    } else {
+      forget();
+    }
+    return measurement;
+  }
 
  private:
   double terms_;

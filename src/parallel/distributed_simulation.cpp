@@ -351,14 +351,9 @@ double DistributedSimulation::largest_displacement(double box_change) {
   if (all_orientation_free(state_.shapes)) {
     // A bound below half the skin cannot make the vote rebuild, nor can it keep another rank's
     // larger measured move from doing so: the vote decides as if every rank had measured.
-    if (box_change == 0.0 && moves_.skip(0.5 * settings_.skin)) return moves_.value();
-    const double largest = largest_two_centre_moves(state_.box, bodies, built_unwrapped_, owned_).first;
-    if (box_change == 0.0) {
-      moves_.measured(largest);
-    } else {
-      moves_.forget();
-    }
-    return largest;
+    return moves_.bound_or_measure(box_change == 0.0, 0.5 * settings_.skin, [&] {
+      return largest_two_centre_moves(state_.box, bodies, built_unwrapped_, owned_).first;
+    });
   }
   double largest = 0.0;
   for (std::size_t b = 0; b < owned_; ++b) {
@@ -374,8 +369,7 @@ void DistributedSimulation::step(bool measure) {
   const double dt = settings_.dt;
   auto mark = std::chrono::steady_clock::now();
   // (The kicks visit only the bodies with a force or torque when the last pass listed them.)
-  const std::vector<std::int32_t>* only = forced_.all ? nullptr : &forced_.slots;
-  kick(bodies, state_.shapes, 0.5 * dt, owned_, only);               // 1
+  kick(bodies, state_.shapes, 0.5 * dt, owned_, forced_.listed());  // 1
   moves_.add_drift(drift(bodies, state_.shapes, dt, settings_.rotation, owned_), coordinate_scale(state_.box));  // 2
   state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;                // 3
   wrap_into_box(state_.box, bodies, owned_);
@@ -451,8 +445,7 @@ void DistributedSimulation::step(bool measure) {
   if (measure) last_totals_ = reduce(totals);
   seconds_since(mark);
   add_body_forces();
-  only = forced_.all ? nullptr : &forced_.slots;
-  kick(bodies, state_.shapes, 0.5 * dt, owned_, only);               // 7
+  kick(bodies, state_.shapes, 0.5 * dt, owned_, forced_.listed());  // 7
   state_.step = evaluation;
   state_.time += dt;
   ++counters_.steps;
@@ -460,8 +453,7 @@ void DistributedSimulation::step(bool measure) {
 }
 
 void DistributedSimulation::add_body_forces() {
-  superdem::add_body_forces(state_, settings_, owned_);
-  if (settings_.gravity != Vec3::Zero() || settings_.drag_time > 0.0) forced_.all = true;  // (every body)
+  if (superdem::add_body_forces(state_, settings_, owned_)) forced_.all = true;
 }
 
 void DistributedSimulation::scale_box(const Vec3& factor) {

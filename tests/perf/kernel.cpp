@@ -199,7 +199,7 @@ int main(int argc, char** argv) {
     // The other parts of the step, each on a copy of the state.
     Bodies bodies = state.bodies;
     // (As the run's last step kicked: only the bodies in contact when its force pass listed them.)
-    const std::vector<std::int32_t>* only = sim->forced_bodies().all ? nullptr : &sim->forced_bodies().slots;
+    const std::vector<std::int32_t>* only = sim->forced_bodies().listed();
     const double kicks = 2.0 * time_per_call(
                                    repeats, steps, [&] { bodies = state.bodies; },
                                    [&] { kick(bodies, state.shapes, 0.5 * settings.dt, all_bodies, only); });
