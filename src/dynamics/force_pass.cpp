@@ -5,9 +5,68 @@
 
 #include "boundary/periodic.hpp"
 
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#define SUPERDEM_LANE_ROWS 1
+#endif
+
 namespace superdem {
 
 namespace {
+
+#ifdef SUPERDEM_LANE_ROWS
+/// The gather and scatter of the force pass moved as whole rows: a lane's vector (x, y, z) is
+/// one masked load or store of four doubles, and eight such rows become the LawBlock's x, y, z
+/// lane arrays (and back) by shuffles, instead of one scalar load and one scalar store per
+/// double. The values moved are the same and every sum is the same scalar operation, in the
+/// same order, so no bit of a result changes; about half of the memory operations per
+/// contact go (they bound the kernel: README, "Benchmarks").
+namespace lane_rows {
+
+inline constexpr __mmask8 xyz = 0x7;
+
+inline __m256d load(const Vec3& v) { return _mm256_maskz_loadu_pd(xyz, v.data()); }
+/// Zero where `keep` is false (a spring that restarts), without reading.
+inline __m256d load_or_zero(const Vec3& v, bool keep) { return _mm256_maskz_loadu_pd(keep ? xyz : 0, v.data()); }
+inline void store(Vec3& v, __m256d r) { _mm256_mask_storeu_pd(v.data(), xyz, r); }
+inline void add(Vec3& v, __m256d r) { store(v, _mm256_add_pd(load(v), r)); }
+inline void subtract(Vec3& v, __m256d r) { store(v, _mm256_sub_pd(load(v), r)); }
+
+struct Lanes {
+  __m512d x, y, z, w;  // w: the rows' fourth doubles
+};
+
+/// Eight rows (x, y, z, w) to lane vectors.
+inline Lanes to_lanes(const __m256d (&r)[lanes]) {
+  const __m512i xy = _mm512_set_epi64(13, 9, 5, 1, 12, 8, 4, 0);   // x0 x1 x2 x3 y0 y1 y2 y3 of two pairs
+  const __m512i zw = _mm512_set_epi64(15, 11, 7, 3, 14, 10, 6, 2);  // z0 .. z3 w0 .. w3
+  const __m512d r01 = _mm512_insertf64x4(_mm512_castpd256_pd512(r[0]), r[1], 1);
+  const __m512d r23 = _mm512_insertf64x4(_mm512_castpd256_pd512(r[2]), r[3], 1);
+  const __m512d r45 = _mm512_insertf64x4(_mm512_castpd256_pd512(r[4]), r[5], 1);
+  const __m512d r67 = _mm512_insertf64x4(_mm512_castpd256_pd512(r[6]), r[7], 1);
+  const __m512d xy_lo = _mm512_permutex2var_pd(r01, xy, r23), zw_lo = _mm512_permutex2var_pd(r01, zw, r23);
+  const __m512d xy_hi = _mm512_permutex2var_pd(r45, xy, r67), zw_hi = _mm512_permutex2var_pd(r45, zw, r67);
+  return {_mm512_shuffle_f64x2(xy_lo, xy_hi, 0x44), _mm512_shuffle_f64x2(xy_lo, xy_hi, 0xEE),
+          _mm512_shuffle_f64x2(zw_lo, zw_hi, 0x44), _mm512_shuffle_f64x2(zw_lo, zw_hi, 0xEE)};
+}
+
+/// Lane vectors x, y, z to eight rows (x, y, z, unspecified).
+inline void to_rows(const double* x, const double* y, const double* z, __m256d (&r)[lanes]) {
+  const __m512d vx = _mm512_load_pd(x), vy = _mm512_load_pd(y), vz = _mm512_load_pd(z);
+  const __m512i even = _mm512_set_epi64(9, 9, 5, 1, 8, 8, 4, 0);    // rows 0 and 1 of a quarter
+  const __m512i odd = _mm512_set_epi64(11, 11, 7, 3, 10, 10, 6, 2);  // rows 2 and 3
+  const __m512d xy_lo = _mm512_shuffle_f64x2(vx, vy, 0x44), xy_hi = _mm512_shuffle_f64x2(vx, vy, 0xEE);
+  const __m512d z_lo = _mm512_shuffle_f64x2(vz, vz, 0x44), z_hi = _mm512_shuffle_f64x2(vz, vz, 0xEE);
+  const __m512d r01 = _mm512_permutex2var_pd(xy_lo, even, z_lo), r23 = _mm512_permutex2var_pd(xy_lo, odd, z_lo);
+  const __m512d r45 = _mm512_permutex2var_pd(xy_hi, even, z_hi), r67 = _mm512_permutex2var_pd(xy_hi, odd, z_hi);
+  r[0] = _mm512_castpd512_pd256(r01), r[1] = _mm512_extractf64x4_pd(r01, 1);
+  r[2] = _mm512_castpd512_pd256(r23), r[3] = _mm512_extractf64x4_pd(r23, 1);
+  r[4] = _mm512_castpd512_pd256(r45), r[5] = _mm512_extractf64x4_pd(r45, 1);
+  r[6] = _mm512_castpd512_pd256(r67), r[7] = _mm512_extractf64x4_pd(r67, 1);
+}
+
+}  // namespace lane_rows
+#endif
 
 /// The radius and m_eff shared by every pair of a one-shape system of centred spheres.
 struct SameSpheres {
@@ -204,6 +263,68 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     std::int32_t last_pair = -1;
     for (std::size_t start = 0; start < n_hit; start += lanes) {
       const int used = static_cast<int>(std::min<std::size_t>(lanes, n_hit - start));
+#ifdef SUPERDEM_LANE_ROWS
+      // Whole rows (lane_rows): first the indices and the springs' restarts, lane by lane.
+      // (The arrays' data pointers are held here: through the stores into the block and the
+      // bodies, the compiler could not know that the vectors' own pointers stay put.)
+      const std::int32_t* const pair_of = list.pair_of.data();
+      const BodyPair* const body_pairs = list.body_pairs.data();
+      std::int64_t* const last_touch = list.last_touch.data();
+      std::int32_t cand[lanes], pair[lanes], body_i[lanes], body_j[lanes];
+      bool keep[lanes];
+      for (int l = 0; l < lanes; ++l) {
+        const std::int32_t c = hit[start + static_cast<std::size_t>(std::min(l, used - 1))];
+        const std::int32_t p = pair_of[c];
+        const BodyPair& bp = body_pairs[p];
+        cand[l] = c, pair[l] = p, body_i[l] = bp.i, body_j[l] = bp.j;
+        if constexpr (Centred && !Uniform) {
+          block.a_r[l] = offset[list.sphere_a[c]].radius, block.b_r[l] = offset[list.sphere_b[c]].radius;
+        }
+        if constexpr (!Uniform) block.m_eff[l] = bp.m_eff;
+        // (A spring that did not touch at the previous evaluation restarts from zero; the
+        // copies padding a short last block see their contact as touched now, and are dropped.)
+        keep[l] = last_touch[c] == evaluation - 1;
+        if (l < used) last_touch[c] = evaluation;
+      }
+      {
+        using namespace lane_rows;
+        __m256d row[lanes];
+        const auto gather = [&](auto row_of) {
+          for (int l = 0; l < lanes; ++l) row[l] = row_of(l);
+          return to_lanes(row);
+        };
+        const Vec3* const velocity = bodies.velocity.data();
+        const Vec3* const omega = frames.angular_velocity.data();
+        const Vec3* const spring = list.spring.data();
+        const Vec3* const branches = branch.data();
+        const Vec3* const jumps = image_velocity.data();
+        const Lanes d = gather([&](int l) { return load(branches[pair[l]]); });
+        _mm512_store_pd(block.branch_x, d.x), _mm512_store_pd(block.branch_y, d.y), _mm512_store_pd(block.branch_z, d.z);
+        if constexpr (!Centred) {
+          const Lanes a = gather([&](int l) { return _mm256_load_pd(&offset[list.sphere_a[cand[l]]].x); });
+          _mm512_store_pd(block.a_x, a.x), _mm512_store_pd(block.a_y, a.y), _mm512_store_pd(block.a_z, a.z);
+          _mm512_store_pd(block.a_r, a.w);
+          const Lanes b = gather([&](int l) { return _mm256_load_pd(&offset[list.sphere_b[cand[l]]].x); });
+          _mm512_store_pd(block.b_x, b.x), _mm512_store_pd(block.b_y, b.y), _mm512_store_pd(block.b_z, b.z);
+          _mm512_store_pd(block.b_r, b.w);
+        }
+        const Lanes vi = gather([&](int l) { return load(velocity[body_i[l]]); });
+        Lanes vj = gather([&](int l) { return load(velocity[body_j[l]]); });
+        if (sheared) {
+          const Lanes jump = gather([&](int l) { return load(jumps[pair[l]]); });
+          vj.x = _mm512_add_pd(vj.x, jump.x), vj.y = _mm512_add_pd(vj.y, jump.y), vj.z = _mm512_add_pd(vj.z, jump.z);
+        }
+        _mm512_store_pd(block.v_x, _mm512_sub_pd(vi.x, vj.x));
+        _mm512_store_pd(block.v_y, _mm512_sub_pd(vi.y, vj.y));
+        _mm512_store_pd(block.v_z, _mm512_sub_pd(vi.z, vj.z));
+        const Lanes wi = gather([&](int l) { return load(omega[body_i[l]]); });
+        _mm512_store_pd(block.wi_x, wi.x), _mm512_store_pd(block.wi_y, wi.y), _mm512_store_pd(block.wi_z, wi.z);
+        const Lanes wj = gather([&](int l) { return load(omega[body_j[l]]); });
+        _mm512_store_pd(block.wj_x, wj.x), _mm512_store_pd(block.wj_y, wj.y), _mm512_store_pd(block.wj_z, wj.z);
+        const Lanes xi = gather([&](int l) { return load_or_zero(spring[cand[l]], keep[l]); });
+        _mm512_store_pd(block.s_x, xi.x), _mm512_store_pd(block.s_y, xi.y), _mm512_store_pd(block.s_z, xi.z);
+      }
+#else
       for (int l = 0; l < lanes; ++l) {
         const std::int32_t c = touching[start + static_cast<std::size_t>(std::min(l, used - 1))];
         const std::int32_t p = list.pair_of[c];
@@ -232,6 +353,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         const Vec3& xi = list.spring[c];
         block.s_x[l] = xi.x(), block.s_y[l] = xi.y(), block.s_z[l] = xi.z();
       }
+#endif
       if (contact_point) {
         update ? law_block<true, true, Centred, Uniform>(block, params, dt, same)
                : law_block<true, false, Centred, Uniform>(block, params, dt, same);
@@ -239,6 +361,37 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         update ? law_block<false, true, Centred, Uniform>(block, params, dt, same)
                : law_block<false, false, Centred, Uniform>(block, params, dt, same);
       }
+#ifdef SUPERDEM_LANE_ROWS
+      if (!observe && !options.records) {  // (a step's pass: the sums and the springs only)
+        using namespace lane_rows;
+        __m256d f[lanes], ti[lanes], tj[lanes], xi[lanes];
+        to_rows(block.f_x, block.f_y, block.f_z, f);
+        to_rows(block.ti_x, block.ti_y, block.ti_z, ti);
+        to_rows(block.tj_x, block.tj_y, block.tj_z, tj);
+        to_rows(block.s_x, block.s_y, block.s_z, xi);
+        Vec3* const force = bodies.force.data();
+        Vec3* const torque = bodies.torque.data();
+        Vec3* const spring = list.spring.data();
+        // Body i's sums stay in registers while consecutive lanes share it (the list is in key
+        // order, so they often do): a masked store is not forwarded to the next load of the
+        // same place, and would stall it. Its lanes are the only ones that touch body i, so
+        // the sums are the same operations in the same order.
+        __m256d force_i = load(force[body_i[0]]), torque_i = load(torque[body_i[0]]);
+        for (int l = 0; l < used; ++l) {
+          if (l > 0 && body_i[l] != body_i[l - 1]) {
+            store(force[body_i[l - 1]], force_i), store(torque[body_i[l - 1]], torque_i);
+            force_i = load(force[body_i[l]]), torque_i = load(torque[body_i[l]]);
+          }
+          force_i = _mm256_add_pd(force_i, f[l]);
+          subtract(force[body_j[l]], f[l]);
+          torque_i = _mm256_add_pd(torque_i, ti[l]);
+          subtract(torque[body_j[l]], tj[l]);
+          store(spring[cand[l]], xi[l]);
+        }
+        store(force[body_i[used - 1]], force_i), store(torque[body_i[used - 1]], torque_i);
+        continue;
+      }
+#endif
       for (int l = 0; l < used; ++l) {
         const std::int32_t c = touching[start + static_cast<std::size_t>(l)];
         const std::int32_t p = list.pair_of[c];
