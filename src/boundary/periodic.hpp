@@ -38,12 +38,22 @@ class PeriodicImages {
   /// bit, without its three tests (a loop over pairs runs branch-free).
   bool all_periodic() const { return periodic_[0] && periodic_[1] && periodic_[2]; }
   Vec3 minimum_image_periodic(Vec3 d) const {
-    const double ny = std::nearbyint(d.y() * inverse_.y());
-    d.y() -= ny * length_.y();
-    d.x() -= ny * tilt_;
-    d.x() -= std::nearbyint(d.x() * inverse_.x()) * length_.x();
-    d.z() -= std::nearbyint(d.z() * inverse_.z()) * length_.z();
-    return d;
+    double x[1] = {d.x()}, y[1] = {d.y()}, z[1] = {d.z()};
+    minimum_image_periodic(x, y, z);
+    return {x[0], y[0], z[0]};
+  }
+  /// The same on N vectors at once, lane l being (x[l], y[l], z[l]): one loop the compiler
+  /// evaluates as vectors, the same arithmetic in every lane.
+  template <int N>
+  void minimum_image_periodic(double (&x)[N], double (&y)[N], double (&z)[N]) const {
+#pragma GCC ivdep
+    for (int l = 0; l < N; ++l) {
+      const double ny = std::nearbyint(y[l] * inverse_.y());
+      y[l] -= ny * length_.y();
+      x[l] -= ny * tilt_;
+      x[l] -= std::nearbyint(x[l] * inverse_.x()) * length_.x();
+      z[l] -= std::nearbyint(z[l] * inverse_.z()) * length_.z();
+    }
   }
 
   /// Number of +y images between the raw difference and its minimum image (for the velocity

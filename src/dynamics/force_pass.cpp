@@ -8,6 +8,9 @@
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 #include <immintrin.h>
 #define SUPERDEM_LANE_ROWS 1
+// (GCC 12's masked AVX-512 builtins take an undefined vector as their pass-through operand,
+// which -Wmaybe-uninitialized reports at every use: a known false report.)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
 namespace superdem {
@@ -175,6 +178,141 @@ void law_block(LawBlock& b, const ContactParameters& p, double dt, const SameSph
   }
 }
 
+/// Whether every sphere is at its body's centre and of one shape (law_block's Uniform).
+bool uniform_spheres(const SystemState& state, const SphereFrames& frames) {
+  return frames.all_centred && state.shapes.size() == 1;
+}
+SameSpheres same_spheres(const SystemState& state) {
+  const Shape& shape = state.shapes[0];
+  return {shape.spheres[0].radius, effective_mass(shape.mass(), shape.mass())};
+}
+
+/// The candidates that touch, for spheres anywhere in their bodies or all at their centres
+/// (Centred: the offsets are zeros and only the radii are read; Uniform: one radius).
+/// (Branch-free: every candidate is written, and the count advances on a touch; whether a
+/// candidate touches is unpredictable in a sheared or dilute scene.)
+template <bool Centred, bool Uniform>
+std::size_t touching_candidates(const ContactList& list, const SphereFrames& frames, const Vec3* branch,
+                                const SameSpheres& same, std::int32_t* hit) {
+  const SphereOffset* offset = frames.offset.data();
+  std::size_t n_hit = 0;
+  for (std::size_t c = 0; c < list.sphere_a.size(); ++c) {
+    const SphereOffset& a = offset[list.sphere_a[c]];
+    const SphereOffset& b = offset[list.sphere_b[c]];
+    const Vec3& d = branch[list.pair_of[c]];
+    const double ax = Centred ? 0.0 : a.x, ay = Centred ? 0.0 : a.y, az = Centred ? 0.0 : a.z;
+    const double bx = Centred ? 0.0 : b.x, by = Centred ? 0.0 : b.y, bz = Centred ? 0.0 : b.z;
+    const double dx = d.x() + ax - bx, dy = d.y() + ay - by, dz = d.z() + az - bz;
+    const double reach = Uniform ? same.radius + same.radius : a.radius + b.radius;
+    hit[n_hit] = static_cast<std::int32_t>(c);
+    n_hit += dx * dx + dy * dy + dz * dz < reach * reach;
+  }
+  return n_hit;
+}
+
+#ifdef SUPERDEM_LANE_ROWS
+/// The branch vectors and the touch test in one loop, `lanes` pairs at a time as rows, for a
+/// list of one candidate per body pair (pair_of[c] == c: centred spheres of one shape) in a
+/// fully periodic, unsheared box. The arithmetic is that of the two loops it replaces, lane by
+/// lane: minimum_image_periodic, then touching_candidates<true, true>'s test.
+std::size_t touching_spheres(const SystemState& state, const ContactList& list, const PeriodicImages& images,
+                             const SameSpheres& same, Vec3* branch, std::int32_t* hit) {
+  using namespace lane_rows;
+  const Vec3* const position = state.bodies.position.data();
+  const BodyPair* const pairs = list.body_pairs.data();
+  const std::size_t n = list.body_pairs.size();
+  const double reach = same.radius + same.radius;
+  const __m512d reach_squared = _mm512_set1_pd(reach * reach);
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  std::size_t n_hit = 0, c = 0;
+  for (; c + lanes <= n; c += lanes) {
+    __m256d row_i[lanes], row_j[lanes];
+    for (int l = 0; l < lanes; ++l) {
+      row_i[l] = load(position[pairs[c + l].i]), row_j[l] = load(position[pairs[c + l].j]);
+    }
+    const Lanes xi = to_lanes(row_i), xj = to_lanes(row_j);
+    alignas(64) double dx[lanes], dy[lanes], dz[lanes];
+    _mm512_store_pd(dx, _mm512_sub_pd(xi.x, xj.x));
+    _mm512_store_pd(dy, _mm512_sub_pd(xi.y, xj.y));
+    _mm512_store_pd(dz, _mm512_sub_pd(xi.z, xj.z));
+    images.minimum_image_periodic(dx, dy, dz);
+    __m256d row[lanes];
+    to_rows(dx, dy, dz, row);
+    for (int l = 0; l < lanes; ++l) store(branch[c + l], row[l]);
+    alignas(64) double d2[lanes];
+#pragma GCC ivdep
+    for (int l = 0; l < lanes; ++l) {
+      const double x = dx[l] + 0.0 - 0.0, y = dy[l] + 0.0 - 0.0, z = dz[l] + 0.0 - 0.0;  // (as the test's)
+      d2[l] = x * x + y * y + z * z;
+    }
+    const __mmask8 touch = _mm512_cmp_pd_mask(_mm512_load_pd(d2), reach_squared, _CMP_LT_OQ);
+    const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(c)), lane);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(hit + n_hit), _mm256_maskz_compress_epi32(touch, index));
+    n_hit += static_cast<std::size_t>(__builtin_popcount(touch));
+  }
+  for (; c < n; ++c) {
+    const Vec3 d = images.minimum_image_periodic(position[pairs[c].i] - position[pairs[c].j]);
+    branch[c] = d;
+    const double dx = d.x() + 0.0 - 0.0, dy = d.y() + 0.0 - 0.0, dz = d.z() + 0.0 - 0.0;
+    hit[n_hit] = static_cast<std::int32_t>(c);
+    n_hit += dx * dx + dy * dy + dz * dz < reach * reach;
+  }
+  return n_hit;
+}
+#endif
+
+}  // namespace
+
+std::size_t find_touching(const SystemState& state, const SphereFrames& frames, const ContactList& list,
+                          ForceScratch& scratch) {
+  const Bodies& bodies = state.bodies;
+  const Box& box = state.box;
+  // Per body pair: the minimum-image branch vector and the image's velocity jump (shear).
+  const std::size_t n_pairs = list.body_pairs.size();
+  std::vector<Vec3>& branch = scratch.branch;
+  // (The image velocity is a whole vector read from memory: a scalar put into a vector here
+  // costs a failed store-to-load forward per contact, about a tenth of the kernel.)
+  std::vector<Vec3>& image_velocity = scratch.image_velocity;
+  branch.resize(n_pairs);
+  image_velocity.resize(n_pairs);
+  const PeriodicImages images(box);
+  // The touching candidates' indices: a prefix of a buffer that only grows, so no step
+  // zero-fills it (room for one more vector of lanes, which the row scan stores whole).
+  const std::size_t n_candidates = list.sphere_a.size();
+  std::vector<std::int32_t>& touching = scratch.touching;
+  if (touching.size() < n_candidates + lanes) touching.resize(n_candidates + lanes);
+  std::int32_t* hit = touching.data();
+  const bool uniform = uniform_spheres(state, frames);
+  const SameSpheres same = uniform ? same_spheres(state) : SameSpheres{};
+  // Only a sheared box moves an image relative to its body; elsewhere the jump is zero and is
+  // neither computed nor read.
+  const bool sheared = box.tilt_xy_rate != 0.0;
+#ifdef SUPERDEM_LANE_ROWS
+  // One sphere per body and one candidate per pair: then candidate c is pair c.
+  if (uniform && frames.offset.size() == bodies.size() && n_candidates == n_pairs && images.all_periodic() &&
+      !sheared) {
+    return touching_spheres(state, list, images, same, branch.data(), hit);
+  }
+#endif
+  if (images.all_periodic() && !sheared) {  // (the usual box: a loop without branches)
+    for (std::size_t p = 0; p < n_pairs; ++p) {
+      const BodyPair& bp = list.body_pairs[p];
+      branch[p] = images.minimum_image_periodic(bodies.position[bp.i] - bodies.position[bp.j]);
+    }
+  } else {
+    for (std::size_t p = 0; p < n_pairs; ++p) {
+      const BodyPair& bp = list.body_pairs[p];
+      const Vec3 raw = bodies.position[bp.i] - bodies.position[bp.j];
+      branch[p] = images.minimum_image(raw);
+      if (sheared) image_velocity[p] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
+    }
+  }
+  if (uniform) return touching_candidates<true, true>(list, frames, branch.data(), same, hit);
+  if (frames.all_centred) return touching_candidates<true, false>(list, frames, branch.data(), same, hit);
+  return touching_candidates<false, false>(list, frames, branch.data(), same, hit);
+}
+
+namespace {
 }  // namespace
 
 ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, ContactList& list,
@@ -197,64 +335,20 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   totals.wall_force.assign(state.walls.size(), Vec3::Zero());
   const bool contact_point = params.lever_arm == LeverArm::contact_point;
 
-  // Per body pair: the minimum-image branch vector and the image's velocity jump (shear).
-  const std::size_t n_pairs = list.body_pairs.size();
+  // Pass 1: which candidates touch, and the body pairs' branch vectors (find_touching).
+  const std::size_t n_hit = find_touching(state, frames, list, scratch);
   std::vector<Vec3>& branch = scratch.branch;
-  // (The image velocity is a whole vector read from memory: a scalar put into a vector here
-  // costs a failed store-to-load forward per contact, about a tenth of the kernel.)
-  std::vector<Vec3>& image_velocity = scratch.image_velocity;
-  branch.resize(n_pairs);
-  image_velocity.resize(n_pairs);
-  const PeriodicImages images(box);
-  // Only a sheared box moves an image relative to its body; elsewhere the jump is zero and is
-  // neither computed nor read.
+  const std::vector<Vec3>& image_velocity = scratch.image_velocity;
+  const std::vector<std::int32_t>& touching = scratch.touching;
+  const std::int32_t* hit = touching.data();
   const bool sheared = box.tilt_xy_rate != 0.0;
-  if (images.all_periodic() && !sheared) {  // (the usual box: a loop without branches)
-    for (std::size_t p = 0; p < n_pairs; ++p) {
-      const BodyPair& bp = list.body_pairs[p];
-      branch[p] = images.minimum_image_periodic(bodies.position[bp.i] - bodies.position[bp.j]);
-    }
-  } else {
-    for (std::size_t p = 0; p < n_pairs; ++p) {
-      const BodyPair& bp = list.body_pairs[p];
-      const Vec3 raw = bodies.position[bp.i] - bodies.position[bp.j];
-      branch[p] = images.minimum_image(raw);
-      if (sheared) image_velocity[p] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
-    }
-  }
-
-  // Pass 1: which candidates touch (a tight loop over the whole list).
-  const std::size_t n_candidates = list.sphere_a.size();
-  // (Branch-free: every candidate is written, and the count advances on a touch; whether a
-  // candidate touches is unpredictable in a sheared or dilute scene. The buffer only grows, so
-  // no step zero-fills it.)
-  std::vector<std::int32_t>& touching = scratch.touching;
-  if (touching.size() < n_candidates) touching.resize(n_candidates);
-  std::int32_t* hit = touching.data();
   const SphereOffset* offset = frames.offset.data();
-  // Passes 1 and 2 for spheres anywhere in their bodies, or all at their centres (Centred: the
-  // offsets are zeros and only the radii are read; law_block).
+  // Pass 2 for spheres anywhere in their bodies, or all at their centres (Centred: the offsets
+  // are zeros and only the radii are read; law_block).
   // Uniform spheres (centred, one shape): one radius and one m_eff, computed as the list does.
-  SameSpheres same;
-  const bool uniform = frames.all_centred && state.shapes.size() == 1;
-  if (uniform) {
-    const Shape& shape = state.shapes[0];
-    same = {shape.spheres[0].radius, effective_mass(shape.mass(), shape.mass())};
-  }
+  const bool uniform = uniform_spheres(state, frames);
+  const SameSpheres same = uniform ? same_spheres(state) : SameSpheres{};
   const auto passes = [&]<bool Centred, bool Uniform>() {
-    std::size_t n_hit = 0;
-    for (std::size_t c = 0; c < n_candidates; ++c) {
-      const SphereOffset& a = offset[list.sphere_a[c]];
-      const SphereOffset& b = offset[list.sphere_b[c]];
-      const Vec3& d = branch[list.pair_of[c]];
-      const double ax = Centred ? 0.0 : a.x, ay = Centred ? 0.0 : a.y, az = Centred ? 0.0 : a.z;
-      const double bx = Centred ? 0.0 : b.x, by = Centred ? 0.0 : b.y, bz = Centred ? 0.0 : b.z;
-      const double dx = d.x() + ax - bx, dy = d.y() + ay - by, dz = d.z() + az - bz;
-      const double reach = Uniform ? same.radius + same.radius : a.radius + b.radius;
-      hit[n_hit] = static_cast<std::int32_t>(c);
-      n_hit += dx * dx + dy * dy + dz * dz < reach * reach;
-    }
-
     // Pass 2: the contact law on the touching pairs, in list order, `lanes` at a time: gathered
     // into a LawBlock, evaluated lane-wise (law_block: the same arithmetic for every lane, so a
     // contact's force does not depend on its place in the list), then added to the bodies in list
@@ -420,16 +514,15 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         last_pair = p;
       }
     }
-    return n_hit;
   };
-  std::size_t n_touching = 0;
   if (uniform) {
-    n_touching = passes.template operator()<true, true>();
+    passes.template operator()<true, true>();
   } else if (frames.all_centred) {
-    n_touching = passes.template operator()<true, false>();
+    passes.template operator()<true, false>();
   } else {
-    n_touching = passes.template operator()<false, false>();
+    passes.template operator()<false, false>();
   }
+  const std::size_t n_touching = n_hit;
   std::vector<std::int32_t> wall_bodies;  // (bodies with a wall contact, for `forced`)
 
   // Walls: every contact sphere of a body whose bounding sphere reaches the plane.

@@ -108,6 +108,13 @@ struct ForcePassOptions {
   ForcedBodies* forced = nullptr;
 };
 
+/// The first pass of compute_forces, alone (also timed by the kernel benchmark): the list's
+/// body pairs' minimum-image branch vectors (and image velocities) into scratch.branch, and the
+/// candidates whose spheres overlap now, in list order, into a prefix of scratch.touching.
+/// Returns how many overlap.
+std::size_t find_touching(const SystemState& state, const SphereFrames& frames, const ContactList& list,
+                          ForceScratch& scratch);
+
 /// Zeroes the bodies' forces and torques and accumulates all contact forces. `evaluation` tags
 /// this force evaluation (the step whose positions are used); a spring continues only when its
 /// pair also touched at evaluation - 1. `update_springs` is false only for the set-up

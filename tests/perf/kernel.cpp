@@ -10,8 +10,9 @@
 //
 //   build-speed/kernel [--repeats R] [--scale S] [--scene NAME]...
 //
-// A replica of the force pass's first loop (the candidate test, copied from force_pass.cpp) is
-// timed too, to split the kernel into its candidate scan and its contact law.
+// The force pass's first pass (find_touching: branch vectors and the candidate test) is timed
+// alone too, to split the kernel into its candidate scan and its contact law.
+
 #include <time.h>
 
 #include <algorithm>
@@ -159,42 +160,12 @@ int main(int argc, char** argv) {
                               }) -
                           put_back_time;
 
-    // Replica of the kernel's first pass (the candidate test), to split scan from contact law.
-    std::vector<std::int32_t> hits;
-    std::vector<Vec3> branch(list.body_pairs.size()), image_velocity(list.body_pairs.size());
+    // The kernel's first pass alone (find_touching: branch vectors and the candidate test),
+    // to split scan from contact law.
+    ForceScratch scan_scratch;
     volatile std::size_t scan_hits = 0;
-    const double scan = time_per_call(
-        repeats, steps, [] {},
-        [&] {
-          const PeriodicImages images(state.box);
-          const bool sheared = state.box.tilt_xy_rate != 0.0;
-          if (images.all_periodic() && !sheared) {
-            for (std::size_t p = 0; p < list.body_pairs.size(); ++p) {
-              const BodyPair& bp = list.body_pairs[p];
-              branch[p] = images.minimum_image_periodic(state.bodies.position[bp.i] - state.bodies.position[bp.j]);
-            }
-          } else {
-            for (std::size_t p = 0; p < list.body_pairs.size(); ++p) {
-              const Vec3 raw = state.bodies.position[list.body_pairs[p].i] - state.bodies.position[list.body_pairs[p].j];
-              branch[p] = images.minimum_image(raw);
-              if (sheared) image_velocity[p] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
-            }
-          }
-          if (hits.size() < list.sphere_a.size()) hits.resize(list.sphere_a.size());
-          std::int32_t* hit = hits.data();
-          std::size_t n_hit = 0;
-          const SphereOffset* offset = frames.offset.data();
-          for (std::size_t c = 0; c < list.sphere_a.size(); ++c) {
-            const SphereOffset& a = offset[list.sphere_a[c]];
-            const SphereOffset& b = offset[list.sphere_b[c]];
-            const Vec3& d = branch[list.pair_of[c]];
-            const double dx = d.x() + a.x - b.x, dy = d.y() + a.y - b.y, dz = d.z() + a.z - b.z;
-            const double reach = a.radius + b.radius;
-            hit[n_hit] = static_cast<std::int32_t>(c);
-            n_hit += dx * dx + dy * dy + dz * dz < reach * reach;
-          }
-          scan_hits = n_hit;
-        });
+    const double scan = time_per_call(repeats, steps, [] {},
+                                      [&] { scan_hits = find_touching(state, frames, list, scan_scratch); });
 
     // The other parts of the step, each on a copy of the state.
     Bodies bodies = state.bodies;
@@ -244,7 +215,7 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   std::printf("# step: whole Simulation::step; kernel: compute_forces alone on the last step's list; x = step / kernel.\n"
-              "# scan*: replica of the kernel's candidate loop (branch vectors + distance test), law* = kernel - scan*.\n"
+              "# scan*: the kernel's first pass alone (find_touching: branch vectors + distance test), law* = kernel - scan*.\n"
               "# rebld?: the rebuild test after a drift (centred spheres measure only when the move bound could reach\n"
               "#   the skin); builds: one list build times builds per step (b/step); other = step - every part timed.\n"
               "# guard%%: one RuntimeGuard::check (checks, energy, snapshot) every 100 steps, in %% of the step.\n");
