@@ -24,14 +24,29 @@ class PeriodicImages {
         tilt_(box.tilt_xy), tilt_rate_(box.tilt_xy_rate), periodic_(box.periodic) {}
 
   Vec3 minimum_image(Vec3 d) const {
+    double x[1] = {d.x()}, y[1] = {d.y()}, z[1] = {d.z()};
+    minimum_image(x, y, z);
+    return {x[0], y[0], z[0]};
+  }
+  /// The same on N vectors at once, lane l being (x[l], y[l], z[l]).
+  template <int N>
+  void minimum_image(double (&x)[N], double (&y)[N], double (&z)[N]) const {
     if (periodic_[1]) {
-      const double ny = std::nearbyint(d.y() * inverse_.y());
-      d.y() -= ny * length_.y();
-      d.x() -= ny * tilt_;
+#pragma GCC ivdep
+      for (int l = 0; l < N; ++l) {
+        const double ny = std::nearbyint(y[l] * inverse_.y());
+        y[l] -= ny * length_.y();
+        x[l] -= ny * tilt_;
+      }
     }
-    if (periodic_[0]) d.x() -= std::nearbyint(d.x() * inverse_.x()) * length_.x();
-    if (periodic_[2]) d.z() -= std::nearbyint(d.z() * inverse_.z()) * length_.z();
-    return d;
+    if (periodic_[0]) {
+#pragma GCC ivdep
+      for (int l = 0; l < N; ++l) x[l] -= std::nearbyint(x[l] * inverse_.x()) * length_.x();
+    }
+    if (periodic_[2]) {
+#pragma GCC ivdep
+      for (int l = 0; l < N; ++l) z[l] -= std::nearbyint(z[l] * inverse_.z()) * length_.z();
+    }
   }
 
   /// Whether every axis is periodic; then minimum_image_periodic(d) is minimum_image(d), bit for
@@ -64,6 +79,12 @@ class PeriodicImages {
 
   /// The x velocity jump of the minimum image of the raw difference d (Lees-Edwards).
   double image_velocity_jump(const Vec3& d) const { return y_image_shift(d) * tilt_rate_; }
+  /// The same for N raw differences at once, given their y components.
+  template <int N>
+  void image_velocity_jump(const double (&y)[N], double (&jump)[N]) const {
+#pragma GCC ivdep
+    for (int l = 0; l < N; ++l) jump[l] = (periodic_[1] ? -std::nearbyint(y[l] * inverse_.y()) : 0.0) * tilt_rate_;
+  }
 
  private:
   Vec3 length_, inverse_;

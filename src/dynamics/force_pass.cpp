@@ -212,11 +212,12 @@ std::size_t touching_candidates(const ContactList& list, const SphereFrames& fra
 
 #ifdef SUPERDEM_LANE_ROWS
 /// The branch vectors and the touch test in one loop, `lanes` pairs at a time as rows, for a
-/// list of one candidate per body pair (pair_of[c] == c: centred spheres of one shape) in a
-/// fully periodic, unsheared box. The arithmetic is that of the two loops it replaces, lane by
-/// lane: minimum_image_periodic, then touching_candidates<true, true>'s test.
+/// list of one candidate per body pair (pair_of[c] == c: centred spheres of one shape). The
+/// arithmetic is that of the two loops it replaces, lane by lane: the minimum image (and a
+/// sheared box's image velocity), then touching_candidates<true, true>'s test.
 std::size_t touching_spheres(const SystemState& state, const ContactList& list, const PeriodicImages& images,
-                             const SameSpheres& same, Vec3* branch, std::int32_t* hit) {
+                             bool sheared, const SameSpheres& same, Vec3* branch, Vec3* image_velocity,
+                             std::int32_t* hit) {
   using namespace lane_rows;
   const Vec3* const position = state.bodies.position.data();
   const BodyPair* const pairs = list.body_pairs.data();
@@ -224,6 +225,7 @@ std::size_t touching_spheres(const SystemState& state, const ContactList& list, 
   const double reach = same.radius + same.radius;
   const __m512d reach_squared = _mm512_set1_pd(reach * reach);
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const bool periodic = images.all_periodic() && !sheared;
   std::size_t n_hit = 0, c = 0;
   for (; c + lanes <= n; c += lanes) {
     __m256d row_i[lanes], row_j[lanes];
@@ -235,7 +237,19 @@ std::size_t touching_spheres(const SystemState& state, const ContactList& list, 
     _mm512_store_pd(dx, _mm512_sub_pd(xi.x, xj.x));
     _mm512_store_pd(dy, _mm512_sub_pd(xi.y, xj.y));
     _mm512_store_pd(dz, _mm512_sub_pd(xi.z, xj.z));
-    images.minimum_image_periodic(dx, dy, dz);
+    if (sheared) {  // (from the raw differences)
+      alignas(64) double jump[lanes];
+      alignas(64) static constexpr double zero[lanes] = {};
+      images.image_velocity_jump(dy, jump);
+      __m256d row[lanes];
+      to_rows(jump, zero, zero, row);
+      for (int l = 0; l < lanes; ++l) store(image_velocity[c + l], row[l]);
+    }
+    if (periodic) {
+      images.minimum_image_periodic(dx, dy, dz);
+    } else {
+      images.minimum_image(dx, dy, dz);
+    }
     __m256d row[lanes];
     to_rows(dx, dy, dz, row);
     for (int l = 0; l < lanes; ++l) store(branch[c + l], row[l]);
@@ -251,7 +265,9 @@ std::size_t touching_spheres(const SystemState& state, const ContactList& list, 
     n_hit += static_cast<std::size_t>(__builtin_popcount(touch));
   }
   for (; c < n; ++c) {
-    const Vec3 d = images.minimum_image_periodic(position[pairs[c].i] - position[pairs[c].j]);
+    const Vec3 raw = position[pairs[c].i] - position[pairs[c].j];
+    const Vec3 d = periodic ? images.minimum_image_periodic(raw) : images.minimum_image(raw);
+    if (sheared) image_velocity[c] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
     branch[c] = d;
     const double dx = d.x() + 0.0 - 0.0, dy = d.y() + 0.0 - 0.0, dz = d.z() + 0.0 - 0.0;
     hit[n_hit] = static_cast<std::int32_t>(c);
@@ -289,9 +305,8 @@ std::size_t find_touching(const SystemState& state, const SphereFrames& frames, 
   const bool sheared = box.tilt_xy_rate != 0.0;
 #ifdef SUPERDEM_LANE_ROWS
   // One sphere per body and one candidate per pair: then candidate c is pair c.
-  if (uniform && frames.offset.size() == bodies.size() && n_candidates == n_pairs && images.all_periodic() &&
-      !sheared) {
-    return touching_spheres(state, list, images, same, branch.data(), hit);
+  if (uniform && frames.offset.size() == bodies.size() && n_candidates == n_pairs) {
+    return touching_spheres(state, list, images, sheared, same, branch.data(), image_velocity.data(), hit);
   }
 #endif
   if (images.all_periodic() && !sheared) {  // (the usual box: a loop without branches)
