@@ -35,8 +35,9 @@ struct Scene {
   double erate;            ///< homogeneous shear rate (0: as is)
   std::int64_t steps;      ///< steps per timed run (LAMMPS' own counts, scaled by --scale)
   /// superdem's skin for the scene, its best of 0.02, 0.03, 0.05, 0.07 (tests/perf/
-  /// bench_2026-12-21_spheres.txt): the clumps' lists are long, so the thinnest; the sheared
-  /// spheres rebuild every 30 steps at 0.02 and gain 40% at 0.05.
+  /// bench_2026-12-21_spheres.txt): the clumps' lists are long, so the thinnest. The sheared
+  /// spheres rebuild every 30 steps at 0.02; since their candidate scan costs 1.6 ns a pair
+  /// (the row scan), 0.12 is their best, 7% over 0.05 (bench_skin_shear_2026-12-23.txt).
   double skin = 0.02;
 };
 
@@ -47,7 +48,7 @@ const std::vector<Scene> scenes = {
     {"spheres-dense", "bodies_spheres.dense.txt", "superball_s2.txt", "bench_dense/in.dense", "bench_dense/data.spheres.dense", false, 0, 5000},
     {"s3-dense", "bodies_s3.dense.txt", "superball_s3.txt", "bench_dense/in.dense", "bench_dense/data.s3.dense", true, 0, 1000},
     {"s6-dense", "bodies_s6.dense.txt", "superball_s6.txt", "bench_dense/in.dense", "bench_dense/data.s6.dense", true, 0, 1000},
-    {"spheres-shear", "bodies_spheres.dense.txt", "superball_s2.txt", "bench_dense/in.dense", "bench_dense/data.spheres.dense", false, 0.1, 5000, 0.05},
+    {"spheres-shear", "bodies_spheres.dense.txt", "superball_s2.txt", "bench_dense/in.dense", "bench_dense/data.spheres.dense", false, 0.1, 5000, 0.12},
     {"s3-shear", "bodies_s3.dense.txt", "superball_s3.txt", "bench_dense/in.dense", "bench_dense/data.s3.dense", true, 0.1, 1000},
     {"s6-shear", "bodies_s6.dense.txt", "superball_s6.txt", "bench_dense/in.dense", "bench_dense/data.s6.dense", true, 0.1, 1000},
 };

@@ -55,7 +55,7 @@ const std::vector<Scene> scenes = {
     {"s6-dense", "bodies_s6.dense.txt", "superball_s6.txt", "bench_dense/in.dense", "bench_dense/data.s6.dense", true, 1000, ""},
     {"s6-dense-b60", "bodies_s6.dense.txt", "superball_s6.txt", "", "", true, 1000, "s6_f0.95"},
     // The sheared scenes (added 2026-12-21): a tilted box, split along y or z only.
-    {"spheres-shear", "bodies_spheres.dense.txt", "superball_s2.txt", "bench_dense/in.dense", "bench_dense/data.spheres.dense", false, 5000, "", 0.1, 0.05},
+    {"spheres-shear", "bodies_spheres.dense.txt", "superball_s2.txt", "bench_dense/in.dense", "bench_dense/data.spheres.dense", false, 5000, "", 0.1, 0.12},
     {"s3-shear", "bodies_s3.dense.txt", "superball_s3.txt", "bench_dense/in.dense", "bench_dense/data.s3.dense", true, 1000, "", 0.1},
     {"s6-shear", "bodies_s6.dense.txt", "superball_s6.txt", "bench_dense/in.dense", "bench_dense/data.s6.dense", true, 1000, "", 0.1},
 };
