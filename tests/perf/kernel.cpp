@@ -1,6 +1,6 @@
 // Kernel microbenchmark (issue 10, "near the limit"): on each bench scene's own contact list
-// (the anchor states of `superdem bench`, with its settings: mu 0.5, dt 1e-4, skin 0.02,
-// LAMMPS' lever arm), the force kernel alone (compute_forces on the built list, repeated) against
+// (the anchor states of `superdem bench`, with its settings: mu 0.5, dt 1e-4, its skin per
+// scene, LAMMPS' lever arm), the force kernel alone (compute_forces on the built list, repeated) against
 // the whole step, and the step's other parts timed one by one: the two half kicks, the drift
 // (translation + rotation), wrapping into the box, the sphere frames (the listed spheres', as a
 // step between builds moves them), the rebuild test, and the
@@ -42,6 +42,7 @@ struct Scene {
   std::string name, states, clump;
   double erate;
   std::int64_t steps;  ///< the bench's step count
+  double skin = 0.02;  ///< the bench's (src/cli/bench_command.cpp)
 };
 
 const std::vector<Scene> scenes = {
@@ -51,7 +52,7 @@ const std::vector<Scene> scenes = {
     {"spheres-dense", "bodies_spheres.dense.txt", "superball_s2.txt", 0, 5000},
     {"s3-dense", "bodies_s3.dense.txt", "superball_s3.txt", 0, 1000},
     {"s6-dense", "bodies_s6.dense.txt", "superball_s6.txt", 0, 1000},
-    {"spheres-shear", "bodies_spheres.dense.txt", "superball_s2.txt", 0.1, 5000},
+    {"spheres-shear", "bodies_spheres.dense.txt", "superball_s2.txt", 0.1, 5000, 0.12},
     {"s3-shear", "bodies_s3.dense.txt", "superball_s3.txt", 0.1, 1000},
     {"s6-shear", "bodies_s6.dense.txt", "superball_s6.txt", 0.1, 1000},
 };
@@ -63,7 +64,7 @@ SystemState scene_state(const Scene& sc, SimulationSettings& settings) {
                             {"start", {{"file", anchors + "/states/" + sc.states}, {"shape", "c"}}},
                             {"contact", {{"mu", 0.5}, {"lever_arm", "sphere_radius"}}},
                             {"dt", 1e-4},
-                            {"skin", 0.02},
+                            {"skin", sc.skin},
                             {"steps", 1}};
   const CaseConfig c = read_case(j, ".");
   settings = c.settings;
