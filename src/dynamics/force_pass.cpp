@@ -53,6 +53,11 @@ inline Lanes to_lanes(const __m256d (&r)[lanes]) {
           _mm512_shuffle_f64x2(zw_lo, zw_hi, 0x44), _mm512_shuffle_f64x2(zw_lo, zw_hi, 0xEE)};
 }
 
+/// Stores lane vectors into the LawBlock's arrays.
+inline void store_lanes(const Lanes& v, double* x, double* y, double* z) {
+  _mm512_store_pd(x, v.x), _mm512_store_pd(y, v.y), _mm512_store_pd(z, v.z);
+}
+
 /// Lane vectors x, y, z to eight rows (x, y, z, unspecified).
 inline void to_rows(const double* x, const double* y, const double* z, __m256d (&r)[lanes]) {
   const __m512d vx = _mm512_load_pd(x), vy = _mm512_load_pd(y), vz = _mm512_load_pd(z);
@@ -327,9 +332,6 @@ std::size_t find_touching(const SystemState& state, const SphereFrames& frames, 
   return touching_candidates<false, false>(list, frames, branch.data(), same, hit);
 }
 
-namespace {
-}  // namespace
-
 ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, ContactList& list,
                              WallContacts& wall_contacts, const ContactParameters& params, double dt,
                              std::int64_t evaluation, ForcePassOptions options, ForceScratch& scratch) {
@@ -408,13 +410,13 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         const Vec3* const branches = branch.data();
         const Vec3* const jumps = image_velocity.data();
         const Lanes d = gather([&](int l) { return load(branches[pair[l]]); });
-        _mm512_store_pd(block.branch_x, d.x), _mm512_store_pd(block.branch_y, d.y), _mm512_store_pd(block.branch_z, d.z);
+        store_lanes(d, block.branch_x, block.branch_y, block.branch_z);
         if constexpr (!Centred) {
           const Lanes a = gather([&](int l) { return _mm256_load_pd(&offset[list.sphere_a[cand[l]]].x); });
-          _mm512_store_pd(block.a_x, a.x), _mm512_store_pd(block.a_y, a.y), _mm512_store_pd(block.a_z, a.z);
+          store_lanes(a, block.a_x, block.a_y, block.a_z);
           _mm512_store_pd(block.a_r, a.w);
           const Lanes b = gather([&](int l) { return _mm256_load_pd(&offset[list.sphere_b[cand[l]]].x); });
-          _mm512_store_pd(block.b_x, b.x), _mm512_store_pd(block.b_y, b.y), _mm512_store_pd(block.b_z, b.z);
+          store_lanes(b, block.b_x, block.b_y, block.b_z);
           _mm512_store_pd(block.b_r, b.w);
         }
         const Lanes vi = gather([&](int l) { return load(velocity[body_i[l]]); });
@@ -427,11 +429,11 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         _mm512_store_pd(block.v_y, _mm512_sub_pd(vi.y, vj.y));
         _mm512_store_pd(block.v_z, _mm512_sub_pd(vi.z, vj.z));
         const Lanes wi = gather([&](int l) { return load(omega[body_i[l]]); });
-        _mm512_store_pd(block.wi_x, wi.x), _mm512_store_pd(block.wi_y, wi.y), _mm512_store_pd(block.wi_z, wi.z);
+        store_lanes(wi, block.wi_x, block.wi_y, block.wi_z);
         const Lanes wj = gather([&](int l) { return load(omega[body_j[l]]); });
-        _mm512_store_pd(block.wj_x, wj.x), _mm512_store_pd(block.wj_y, wj.y), _mm512_store_pd(block.wj_z, wj.z);
+        store_lanes(wj, block.wj_x, block.wj_y, block.wj_z);
         const Lanes xi = gather([&](int l) { return load_or_zero(spring[cand[l]], keep[l]); });
-        _mm512_store_pd(block.s_x, xi.x), _mm512_store_pd(block.s_y, xi.y), _mm512_store_pd(block.s_z, xi.z);
+        store_lanes(xi, block.s_x, block.s_y, block.s_z);
       }
 #else
       for (int l = 0; l < lanes; ++l) {

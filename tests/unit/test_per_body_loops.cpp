@@ -155,41 +155,49 @@ TEST(PerBodyLoops, OneIsotropicShapesAngularVelocitiesAreLOverI) {
 }
 
 TEST(PerBodyLoops, TheCentredForcePassIsTheGeneralOneBitForBit) {
-  // Overlapping spheres of one or two sizes in a sheared periodic box, five evaluations with
-  // springs carried (sticking and sliding, both lever arms): the force pass with the offsets as
-  // literal zeros (SphereFrames::all_centred) against the same pass reading them.
-  // One shape takes the uniform pass (one radius, one m_eff), two the centred one.
-  for (const int shapes : {1, 2}) {
-    for (const LeverArm arm : {LeverArm::contact_point, LeverArm::sphere_radius}) {
-      SystemState s = random_spheres(300, shapes, 10.0, 5);
-      s.box.tilt_xy_rate = 0.3;
-      ContactParameters p;
-      p.mu = 0.3;
-      p.lever_arm = arm;
-      SphereFrames frames;
-      frames.layout(s);
-      frames.update(s);
-      ASSERT_TRUE(frames.all_centred);
-      ContactList list(0.1);
-      list.build(s, frames, -1);
-      SphereFrames general = frames;
-      general.all_centred = false;
-      SystemState s_general = s;
-      ContactList list_general = list;
-      WallContacts walls, walls_general;
-      ForceScratch scratch, scratch_general;
-      std::int64_t touching = 0;
-      for (std::int64_t evaluation = 0; evaluation < 5; ++evaluation) {
-        const ContactTotals t = compute_forces(s, frames, list, walls, p, 1e-3, evaluation, {.observe = true}, scratch);
-        compute_forces(s_general, general, list_general, walls_general, p, 1e-3, evaluation, {}, scratch_general);
-        touching += t.sphere_contacts;
-        for (std::size_t b = 0; b < s.bodies.size(); ++b) {
-          ASSERT_EQ(s.bodies.force[b], s_general.bodies.force[b]) << "evaluation " << evaluation << ", body " << b;
-          ASSERT_EQ(s.bodies.torque[b], s_general.bodies.torque[b]) << "evaluation " << evaluation << ", body " << b;
+  // Overlapping spheres of one or two sizes in a sheared periodic box, in a periodic box at
+  // rest and in a box bounded in x, five evaluations with springs carried (sticking and
+  // sliding, both lever arms): the force pass with the offsets as literal zeros
+  // (SphereFrames::all_centred) against the same pass reading them. One shape takes the
+  // uniform pass (one radius, one m_eff; with AVX-512, the row scan of find_touching), two
+  // the centred one.
+  for (const int box_kind : {0, 1, 2}) {
+    for (const int shapes : {1, 2}) {
+      for (const LeverArm arm : {LeverArm::contact_point, LeverArm::sphere_radius}) {
+        SystemState s = random_spheres(300, shapes, 10.0, 5);
+        if (box_kind == 0) s.box.tilt_xy_rate = 0.3;
+        if (box_kind == 2) s.box.periodic[0] = false;
+        ContactParameters p;
+        p.mu = 0.3;
+        p.lever_arm = arm;
+        SphereFrames frames;
+        frames.layout(s);
+        frames.update(s);
+        ASSERT_TRUE(frames.all_centred);
+        ContactList list(0.1);
+        list.build(s, frames, -1);
+        SphereFrames general = frames;
+        general.all_centred = false;
+        SystemState s_general = s;
+        ContactList list_general = list;
+        WallContacts walls, walls_general;
+        ForceScratch scratch, scratch_general;
+        std::int64_t touching = 0;
+        for (std::int64_t evaluation = 0; evaluation < 5; ++evaluation) {
+          const ContactTotals t =
+              compute_forces(s, frames, list, walls, p, 1e-3, evaluation, {.observe = true}, scratch);
+          compute_forces(s_general, general, list_general, walls_general, p, 1e-3, evaluation, {}, scratch_general);
+          touching += t.sphere_contacts;
+          for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+            ASSERT_EQ(s.bodies.force[b], s_general.bodies.force[b])
+                << "box " << box_kind << ", evaluation " << evaluation << ", body " << b;
+            ASSERT_EQ(s.bodies.torque[b], s_general.bodies.torque[b])
+                << "box " << box_kind << ", evaluation " << evaluation << ", body " << b;
+          }
+          for (std::size_t c = 0; c < list.spring.size(); ++c) ASSERT_EQ(list.spring[c], list_general.spring[c]);
         }
-        for (std::size_t c = 0; c < list.spring.size(); ++c) ASSERT_EQ(list.spring[c], list_general.spring[c]);
+        EXPECT_GT(touching, 500);
       }
-      EXPECT_GT(touching, 500);
     }
   }
   // A sphere off its body's centre is not centred, even a rounding off (which leaves it free
