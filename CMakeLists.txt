@@ -16,6 +16,12 @@ set(SUPERDEM_OPT_FLAGS -O3 -fno-math-errno)
 if(SUPERDEM_NATIVE)
   list(APPEND SUPERDEM_OPT_FLAGS -march=native)
 endif()
+# The force pass moves its lanes as whole rows where the CPU has AVX-512VL; this keeps the
+# scalar moves instead, to check that both give the same bits (README, "Benchmarks").
+option(SUPERDEM_SCALAR_GATHER "Force pass: scalar gather and scatter even with AVX-512" OFF)
+if(SUPERDEM_SCALAR_GATHER)
+  list(APPEND SUPERDEM_OPT_FLAGS -DSUPERDEM_SCALAR_GATHER)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)

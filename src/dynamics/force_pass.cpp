@@ -5,7 +5,7 @@
 
 #include "boundary/periodic.hpp"
 
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+#if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(SUPERDEM_SCALAR_GATHER)
 #include <immintrin.h>
 #define SUPERDEM_LANE_ROWS 1
 // (GCC 12's masked AVX-512 builtins take an undefined vector as their pass-through operand,
