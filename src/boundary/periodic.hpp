@@ -23,12 +23,9 @@ class PeriodicImages {
       : length_(box.length), inverse_(1.0 / box.length.x(), 1.0 / box.length.y(), 1.0 / box.length.z()),
         tilt_(box.tilt_xy), tilt_rate_(box.tilt_xy_rate), periodic_(box.periodic) {}
 
-  Vec3 minimum_image(Vec3 d) const {
-    double x[1] = {d.x()}, y[1] = {d.y()}, z[1] = {d.z()};
-    minimum_image(x, y, z);
-    return {x[0], y[0], z[0]};
-  }
-  /// The same on N vectors at once, lane l being (x[l], y[l], z[l]).
+  Vec3 minimum_image(const Vec3& d) const { return one_lane<false>(d); }
+  /// The same on N vectors at once, lane l being (x[l], y[l], z[l]); each axis's test is
+  /// outside its loop over the lanes.
   template <int N>
   void minimum_image(double (&x)[N], double (&y)[N], double (&z)[N]) const {
     if (periodic_[1]) {
@@ -52,13 +49,11 @@ class PeriodicImages {
   /// Whether every axis is periodic; then minimum_image_periodic(d) is minimum_image(d), bit for
   /// bit, without its three tests (a loop over pairs runs branch-free).
   bool all_periodic() const { return periodic_[0] && periodic_[1] && periodic_[2]; }
-  Vec3 minimum_image_periodic(Vec3 d) const {
-    double x[1] = {d.x()}, y[1] = {d.y()}, z[1] = {d.z()};
-    minimum_image_periodic(x, y, z);
-    return {x[0], y[0], z[0]};
-  }
-  /// The same on N vectors at once, lane l being (x[l], y[l], z[l]): one loop the compiler
-  /// evaluates as vectors, the same arithmetic in every lane.
+  Vec3 minimum_image_periodic(const Vec3& d) const { return one_lane<true>(d); }
+  /// The same on N vectors at once: the arithmetic of minimum_image in one loop without tests,
+  /// which the compiler evaluates as vectors. (Kept apart from minimum_image's: written as one
+  /// template with it, with the tests in one loop or per axis, the row scan of find_touching
+  /// ran about a fifth slower in interleaved runs.)
   template <int N>
   void minimum_image_periodic(double (&x)[N], double (&y)[N], double (&z)[N]) const {
 #pragma GCC ivdep
@@ -73,20 +68,31 @@ class PeriodicImages {
 
   /// Number of +y images between the raw difference and its minimum image (for the velocity
   /// jump across a sheared boundary: the +y image moves at tilt_xy_rate in x).
-  double y_image_shift(const Vec3& d) const {
-    return periodic_[1] ? -std::nearbyint(d.y() * inverse_.y()) : 0.0;
-  }
+  double y_image_shift(const Vec3& d) const { return y_shift(d.y()); }
 
   /// The x velocity jump of the minimum image of the raw difference d (Lees-Edwards).
-  double image_velocity_jump(const Vec3& d) const { return y_image_shift(d) * tilt_rate_; }
+  double image_velocity_jump(const Vec3& d) const { return y_shift(d.y()) * tilt_rate_; }
   /// The same for N raw differences at once, given their y components.
   template <int N>
   void image_velocity_jump(const double (&y)[N], double (&jump)[N]) const {
 #pragma GCC ivdep
-    for (int l = 0; l < N; ++l) jump[l] = (periodic_[1] ? -std::nearbyint(y[l] * inverse_.y()) : 0.0) * tilt_rate_;
+    for (int l = 0; l < N; ++l) jump[l] = y_shift(y[l]) * tilt_rate_;
   }
 
  private:
+  /// One vector through the lane form (minimum_image_periodic's when AllPeriodic).
+  template <bool AllPeriodic>
+  Vec3 one_lane(const Vec3& d) const {
+    double x[1] = {d.x()}, y[1] = {d.y()}, z[1] = {d.z()};
+    if constexpr (AllPeriodic) {
+      minimum_image_periodic(x, y, z);
+    } else {
+      minimum_image(x, y, z);
+    }
+    return {x[0], y[0], z[0]};
+  }
+  double y_shift(double y) const { return periodic_[1] ? -std::nearbyint(y * inverse_.y()) : 0.0; }
+
   Vec3 length_, inverse_;
   double tilt_, tilt_rate_;
   decltype(Box::periodic) periodic_;
