@@ -219,14 +219,29 @@ std::size_t touching_candidates(const ContactList& list, const SphereFrames& fra
 /// The branch vectors and the touch test in one loop, `lanes` pairs at a time as rows, for a
 /// list of one candidate per body pair (pair_of[c] == c: centred spheres of one shape). The
 /// arithmetic is that of the two loops it replaces, lane by lane: the minimum image (and a
-/// sheared box's image velocity), then touching_candidates<true, true>'s test.
+/// sheared box's image velocity), then touching_candidates<true, true>'s test. What the force
+/// pass needs of a touching pair (branch, image velocity, body slots) is compressed into the
+/// scratch's touch_* arrays in touching order, so that the pass reads them as whole vectors
+/// instead of gathering them (ForceScratch::compacted).
 std::size_t touching_spheres(const SystemState& state, const ContactList& list, const PeriodicImages& images,
-                             bool sheared, const SameSpheres& same, Vec3* branch, Vec3* image_velocity,
-                             std::int32_t* hit) {
+                             bool sheared, const SameSpheres& same, ForceScratch& scratch) {
   using namespace lane_rows;
   const Vec3* const position = state.bodies.position.data();
   const BodyPair* const pairs = list.body_pairs.data();
   const std::size_t n = list.body_pairs.size();
+  for (auto* v : {&scratch.touch_x, &scratch.touch_y, &scratch.touch_z, &scratch.touch_jump}) {
+    if (v->size() < n + lanes) v->resize(n + lanes);
+  }
+  for (auto* v : {&scratch.touch_i, &scratch.touch_j}) {
+    if (v->size() < n + lanes) v->resize(n + lanes);
+  }
+  double* const out_x = scratch.touch_x.data();
+  double* const out_y = scratch.touch_y.data();
+  double* const out_z = scratch.touch_z.data();
+  double* const out_jump = scratch.touch_jump.data();
+  std::int32_t* const out_i = scratch.touch_i.data();
+  std::int32_t* const out_j = scratch.touch_j.data();
+  std::int32_t* const hit = scratch.touching.data();
   const double reach = same.radius + same.radius;
   const __m512d reach_squared = _mm512_set1_pd(reach * reach);
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -234,30 +249,22 @@ std::size_t touching_spheres(const SystemState& state, const ContactList& list, 
   std::size_t n_hit = 0, c = 0;
   for (; c + lanes <= n; c += lanes) {
     __m256d row_i[lanes], row_j[lanes];
+    alignas(32) std::int32_t slot_i[lanes], slot_j[lanes];
     for (int l = 0; l < lanes; ++l) {
-      row_i[l] = load(position[pairs[c + l].i]), row_j[l] = load(position[pairs[c + l].j]);
+      slot_i[l] = pairs[c + l].i, slot_j[l] = pairs[c + l].j;
+      row_i[l] = load(position[slot_i[l]]), row_j[l] = load(position[slot_j[l]]);
     }
     const Lanes xi = to_lanes(row_i), xj = to_lanes(row_j);
-    alignas(64) double dx[lanes], dy[lanes], dz[lanes];
+    alignas(64) double dx[lanes], dy[lanes], dz[lanes], jump[lanes];
     _mm512_store_pd(dx, _mm512_sub_pd(xi.x, xj.x));
     _mm512_store_pd(dy, _mm512_sub_pd(xi.y, xj.y));
     _mm512_store_pd(dz, _mm512_sub_pd(xi.z, xj.z));
-    if (sheared) {  // (from the raw differences)
-      alignas(64) double jump[lanes];
-      alignas(64) static constexpr double zero[lanes] = {};
-      images.image_velocity_jump(dy, jump);
-      __m256d row[lanes];
-      to_rows(jump, zero, zero, row);
-      for (int l = 0; l < lanes; ++l) store(image_velocity[c + l], row[l]);
-    }
+    if (sheared) images.image_velocity_jump(dy, jump);  // (from the raw differences)
     if (periodic) {
       images.minimum_image_periodic(dx, dy, dz);
     } else {
       images.minimum_image(dx, dy, dz);
     }
-    __m256d row[lanes];
-    to_rows(dx, dy, dz, row);
-    for (int l = 0; l < lanes; ++l) store(branch[c + l], row[l]);
     alignas(64) double d2[lanes];
 #pragma GCC ivdep
     for (int l = 0; l < lanes; ++l) {
@@ -265,18 +272,33 @@ std::size_t touching_spheres(const SystemState& state, const ContactList& list, 
       d2[l] = x * x + y * y + z * z;
     }
     const __mmask8 touch = _mm512_cmp_pd_mask(_mm512_load_pd(d2), reach_squared, _CMP_LT_OQ);
-    const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(c)), lane);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(hit + n_hit), _mm256_maskz_compress_epi32(touch, index));
+    const auto put = [&](double* out, const double* in) {
+      _mm512_storeu_pd(out + n_hit, _mm512_maskz_compress_pd(touch, _mm512_load_pd(in)));
+    };
+    const auto put_slot = [&](std::int32_t* out, __m256i in) {
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + n_hit), _mm256_maskz_compress_epi32(touch, in));
+    };
+    put(out_x, dx), put(out_y, dy), put(out_z, dz);
+    if (sheared) put(out_jump, jump);
+    put_slot(out_i, _mm256_load_si256(reinterpret_cast<const __m256i*>(slot_i)));
+    put_slot(out_j, _mm256_load_si256(reinterpret_cast<const __m256i*>(slot_j)));
+    put_slot(hit, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(c)), lane));
     n_hit += static_cast<std::size_t>(__builtin_popcount(touch));
   }
   for (; c < n; ++c) {
     const Vec3 raw = position[pairs[c].i] - position[pairs[c].j];
     const Vec3 d = periodic ? images.minimum_image_periodic(raw) : images.minimum_image(raw);
-    if (sheared) image_velocity[c] = Vec3(images.image_velocity_jump(raw), 0.0, 0.0);
-    branch[c] = d;
+    if (sheared) out_jump[n_hit] = images.image_velocity_jump(raw);
+    out_x[n_hit] = d.x(), out_y[n_hit] = d.y(), out_z[n_hit] = d.z();
+    out_i[n_hit] = pairs[c].i, out_j[n_hit] = pairs[c].j;
     const double dx = d.x() + 0.0 - 0.0, dy = d.y() + 0.0 - 0.0, dz = d.z() + 0.0 - 0.0;
     hit[n_hit] = static_cast<std::int32_t>(c);
     n_hit += dx * dx + dy * dy + dz * dz < reach * reach;
+  }
+  // The padding: copies of the last touching entry (a short last block repeats it).
+  for (std::size_t k = n_hit; n_hit > 0 && k < n_hit + lanes; ++k) {
+    out_x[k] = out_x[n_hit - 1], out_y[k] = out_y[n_hit - 1], out_z[k] = out_z[n_hit - 1];
+    out_jump[k] = out_jump[n_hit - 1], out_i[k] = out_i[n_hit - 1], out_j[k] = out_j[n_hit - 1];
   }
   return n_hit;
 }
@@ -308,10 +330,12 @@ std::size_t find_touching(const SystemState& state, const SphereFrames& frames, 
   // Only a sheared box moves an image relative to its body; elsewhere the jump is zero and is
   // neither computed nor read.
   const bool sheared = box.tilt_xy_rate != 0.0;
+  scratch.compacted = false;
 #ifdef SUPERDEM_LANE_ROWS
   // One sphere per body and one candidate per pair: then candidate c is pair c.
   if (uniform && frames.offset.size() == bodies.size() && n_candidates == n_pairs) {
-    return touching_spheres(state, list, images, sheared, same, branch.data(), image_velocity.data(), hit);
+    scratch.compacted = true;
+    return touching_spheres(state, list, images, sheared, same, scratch);
   }
 #endif
   if (images.all_periodic() && !sheared) {  // (the usual box: a loop without branches)
@@ -372,6 +396,13 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     // order. A short last block repeats its last contact and drops the copies.
     LawBlock& block = scratch.block;
     std::int32_t last_pair = -1;
+    const bool compacted = scratch.compacted;
+    const double* const touch_x = scratch.touch_x.data();
+    const double* const touch_y = scratch.touch_y.data();
+    const double* const touch_z = scratch.touch_z.data();
+    const double* const touch_jump = scratch.touch_jump.data();
+    const std::int32_t* const touch_i = scratch.touch_i.data();
+    const std::int32_t* const touch_j = scratch.touch_j.data();
     for (std::size_t start = 0; start < n_hit; start += lanes) {
       const int used = static_cast<int>(std::min<std::size_t>(lanes, n_hit - start));
 #ifdef SUPERDEM_LANE_ROWS
@@ -385,13 +416,18 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
       bool keep[lanes];
       for (int l = 0; l < lanes; ++l) {
         const std::int32_t c = hit[start + static_cast<std::size_t>(std::min(l, used - 1))];
-        const std::int32_t p = pair_of[c];
-        const BodyPair& bp = body_pairs[p];
-        cand[l] = c, pair[l] = p, body_i[l] = bp.i, body_j[l] = bp.j;
+        cand[l] = c;
+        if (compacted) {  // (padded: no clamp)
+          body_i[l] = touch_i[start + l], body_j[l] = touch_j[start + l];
+        } else {
+          const std::int32_t p = pair_of[c];
+          const BodyPair& bp = body_pairs[p];
+          pair[l] = p, body_i[l] = bp.i, body_j[l] = bp.j;
+          if constexpr (!Uniform) block.m_eff[l] = bp.m_eff;
+        }
         if constexpr (Centred && !Uniform) {
           block.a_r[l] = offset[list.sphere_a[c]].radius, block.b_r[l] = offset[list.sphere_b[c]].radius;
         }
-        if constexpr (!Uniform) block.m_eff[l] = bp.m_eff;
         // (A spring that did not touch at the previous evaluation restarts from zero; the
         // copies padding a short last block see their contact as touched now, and are dropped.)
         keep[l] = last_touch[c] == evaluation - 1;
@@ -409,8 +445,14 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         const Vec3* const spring = list.spring.data();
         const Vec3* const branches = branch.data();
         const Vec3* const jumps = image_velocity.data();
-        const Lanes d = gather([&](int l) { return load(branches[pair[l]]); });
-        store_lanes(d, block.branch_x, block.branch_y, block.branch_z);
+        if (compacted) {
+          _mm512_store_pd(block.branch_x, _mm512_loadu_pd(touch_x + start));
+          _mm512_store_pd(block.branch_y, _mm512_loadu_pd(touch_y + start));
+          _mm512_store_pd(block.branch_z, _mm512_loadu_pd(touch_z + start));
+        } else {
+          const Lanes d = gather([&](int l) { return load(branches[pair[l]]); });
+          store_lanes(d, block.branch_x, block.branch_y, block.branch_z);
+        }
         if constexpr (!Centred) {
           const Lanes a = gather([&](int l) { return _mm256_load_pd(&offset[list.sphere_a[cand[l]]].x); });
           store_lanes(a, block.a_x, block.a_y, block.a_z);
@@ -422,7 +464,10 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         const Lanes vi = gather([&](int l) { return load(velocity[body_i[l]]); });
         Lanes vj = gather([&](int l) { return load(velocity[body_j[l]]); });
         if (sheared) {
-          const Lanes jump = gather([&](int l) { return load(jumps[pair[l]]); });
+          // (The jump is (x, 0, 0): its y and z are added as zeros, as the rows' are.)
+          const Lanes jump = compacted ? Lanes{_mm512_loadu_pd(touch_jump + start), _mm512_setzero_pd(),
+                                               _mm512_setzero_pd(), _mm512_setzero_pd()}
+                                       : gather([&](int l) { return load(jumps[pair[l]]); });
           vj.x = _mm512_add_pd(vj.x, jump.x), vj.y = _mm512_add_pd(vj.y, jump.y), vj.z = _mm512_add_pd(vj.z, jump.z);
         }
         _mm512_store_pd(block.v_x, _mm512_sub_pd(vi.x, vj.x));
@@ -475,10 +520,15 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
 #ifdef SUPERDEM_LANE_ROWS
       if (!observe && !options.records) {  // (a step's pass: the sums and the springs only)
         using namespace lane_rows;
+        // Mirrored: for centred spheres of one radius with the force at the sphere radius, the
+        // levers are l_j = -l_i exactly (R n and 0 - R n, or +0 both where R n is zero), so
+        // tj = -ti exactly save for the sign of a zero; a body's torque sum is never -0 (it
+        // starts at +0, and x - x is +0), so t - tj and t + ti are the same bits.
+        const bool mirrored = Uniform && !contact_point;
         __m256d f[lanes], ti[lanes], tj[lanes], xi[lanes];
         to_rows(block.f_x, block.f_y, block.f_z, f);
         to_rows(block.ti_x, block.ti_y, block.ti_z, ti);
-        to_rows(block.tj_x, block.tj_y, block.tj_z, tj);
+        if (!mirrored) to_rows(block.tj_x, block.tj_y, block.tj_z, tj);
         to_rows(block.s_x, block.s_y, block.s_z, xi);
         Vec3* const force = bodies.force.data();
         Vec3* const torque = bodies.torque.data();
@@ -496,7 +546,11 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
           force_i = _mm256_add_pd(force_i, f[l]);
           subtract(force[body_j[l]], f[l]);
           torque_i = _mm256_add_pd(torque_i, ti[l]);
-          subtract(torque[body_j[l]], tj[l]);
+          if (mirrored) {
+            add(torque[body_j[l]], ti[l]);
+          } else {
+            subtract(torque[body_j[l]], tj[l]);
+          }
           store(spring[cand[l]], xi[l]);
         }
         store(force[body_i[used - 1]], force_i), store(torque[body_i[used - 1]], torque_i);
@@ -504,9 +558,11 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
       }
 #endif
       for (int l = 0; l < used; ++l) {
-        const std::int32_t c = touching[start + static_cast<std::size_t>(l)];
+        const std::size_t k = start + static_cast<std::size_t>(l);
+        const std::int32_t c = touching[k];
         const std::int32_t p = list.pair_of[c];
         const BodyPair& bp = list.body_pairs[p];
+        const Vec3 d = compacted ? Vec3(touch_x[k], touch_y[k], touch_z[k]) : branch[p];
         const Vec3 f(block.f_x[l], block.f_y[l], block.f_z[l]);
         bodies.force[bp.i] += f;
         bodies.force[bp.j] -= f;
@@ -520,13 +576,13 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
           if (p != last_pair) ++totals.body_contacts;
           totals.elastic_energy +=
               0.5 * params.kn * block.overlap[l] * block.overlap[l] + 0.5 * params.kt * spring.squaredNorm();
-          totals.virial += branch[p] * f.transpose();
+          totals.virial += d * f.transpose();
         }
         if (options.records && counted)
           options.records->push_back({bp.i, bp.j, frames.sphere_in_shape[list.sphere_a[c]],
                                       frames.sphere_in_shape[list.sphere_b[c]],
                                       Vec3(block.n_x[l], block.n_y[l], block.n_z[l]), block.overlap[l],
-                                      block.normal_force[l], f, branch[p],
+                                      block.normal_force[l], f, d,
                                       Vec3(block.li_x[l], block.li_y[l], block.li_z[l])});
         last_pair = p;
       }

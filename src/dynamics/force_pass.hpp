@@ -56,6 +56,14 @@ struct ForceScratch {
   std::vector<Vec3> branch;             ///< per body pair: minimum-image X_i - X_j
   std::vector<Vec3> image_velocity;     ///< per body pair: velocity of j's image (x only, sheared box)
   std::vector<std::int32_t> touching;   ///< candidates that touch now (a prefix; the buffer only grows)
+  /// Set by find_touching's row scan (one centred sphere per body, one shape, AVX-512VL): then
+  /// `branch` and `image_velocity` are not written, and the touching candidates' own values are
+  /// here instead, in touching order (entry k is candidate touching[k]): the branch vector's
+  /// x, y, z, the image velocity's x (sheared box), and the body slots i, j; each padded with
+  /// `lanes` copies of the last entry, so that the force pass reads whole vectors.
+  bool compacted = false;
+  std::vector<double> touch_x, touch_y, touch_z, touch_jump;
+  std::vector<std::int32_t> touch_i, touch_j;
   LawBlock block;                       ///< the contact law's lanes
 };
 
@@ -109,9 +117,10 @@ struct ForcePassOptions {
 };
 
 /// The first pass of compute_forces, alone (also timed by the kernel benchmark): the list's
-/// body pairs' minimum-image branch vectors (and image velocities) into scratch.branch, and the
-/// candidates whose spheres overlap now, in list order, into a prefix of scratch.touching.
-/// Returns how many overlap.
+/// body pairs' minimum-image branch vectors (and image velocities) into scratch.branch, or the
+/// touching ones' into scratch.touch_* (ForceScratch::compacted), and the candidates whose
+/// spheres overlap now, in list order, into a prefix of scratch.touching. Returns how many
+/// overlap.
 std::size_t find_touching(const SystemState& state, const SphereFrames& frames, const ContactList& list,
                           ForceScratch& scratch);
 

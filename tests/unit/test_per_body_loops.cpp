@@ -5,6 +5,9 @@
 // between its measurements deciding as the measurements would).
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdint>
+#include <cstring>
 #include <random>
 
 #include "boundary/periodic.hpp"
@@ -160,7 +163,14 @@ TEST(PerBodyLoops, TheCentredForcePassIsTheGeneralOneBitForBit) {
   // sliding, both lever arms): the force pass with the offsets as literal zeros
   // (SphereFrames::all_centred) against the same pass reading them. One shape takes the
   // uniform pass (one radius, one m_eff; with AVX-512, the row scan of find_touching), two
-  // the centred one.
+  // the centred one. The centred pass runs twice, observing (the totals' scalar scatter) and
+  // not (a step's: with AVX-512, the row scatter); all three must agree in every bit, the sign
+  // of a zero included.
+  const auto bits = [](const Vec3& v) {
+    std::array<std::uint64_t, 3> b;
+    std::memcpy(b.data(), v.data(), sizeof b);
+    return b;
+  };
   for (const int box_kind : {0, 1, 2}) {
     for (const int shapes : {1, 2}) {
       for (const LeverArm arm : {LeverArm::contact_point, LeverArm::sphere_radius}) {
@@ -178,23 +188,29 @@ TEST(PerBodyLoops, TheCentredForcePassIsTheGeneralOneBitForBit) {
         list.build(s, frames, -1);
         SphereFrames general = frames;
         general.all_centred = false;
-        SystemState s_general = s;
-        ContactList list_general = list;
-        WallContacts walls, walls_general;
-        ForceScratch scratch, scratch_general;
+        SystemState s_general = s, s_step = s;
+        ContactList list_general = list, list_step = list;
+        WallContacts walls, walls_general, walls_step;
+        ForceScratch scratch, scratch_general, scratch_step;
         std::int64_t touching = 0;
         for (std::int64_t evaluation = 0; evaluation < 5; ++evaluation) {
           const ContactTotals t =
               compute_forces(s, frames, list, walls, p, 1e-3, evaluation, {.observe = true}, scratch);
           compute_forces(s_general, general, list_general, walls_general, p, 1e-3, evaluation, {}, scratch_general);
+          compute_forces(s_step, frames, list_step, walls_step, p, 1e-3, evaluation, {}, scratch_step);
           touching += t.sphere_contacts;
           for (std::size_t b = 0; b < s.bodies.size(); ++b) {
-            ASSERT_EQ(s.bodies.force[b], s_general.bodies.force[b])
-                << "box " << box_kind << ", evaluation " << evaluation << ", body " << b;
-            ASSERT_EQ(s.bodies.torque[b], s_general.bodies.torque[b])
-                << "box " << box_kind << ", evaluation " << evaluation << ", body " << b;
+            for (const SystemState* other : {&s, &s_step}) {
+              ASSERT_EQ(bits(other->bodies.force[b]), bits(s_general.bodies.force[b]))
+                  << "box " << box_kind << ", evaluation " << evaluation << ", body " << b;
+              ASSERT_EQ(bits(other->bodies.torque[b]), bits(s_general.bodies.torque[b]))
+                  << "box " << box_kind << ", evaluation " << evaluation << ", body " << b;
+            }
           }
-          for (std::size_t c = 0; c < list.spring.size(); ++c) ASSERT_EQ(list.spring[c], list_general.spring[c]);
+          for (std::size_t c = 0; c < list.spring.size(); ++c) {
+            ASSERT_EQ(bits(list.spring[c]), bits(list_general.spring[c]));
+            ASSERT_EQ(bits(list_step.spring[c]), bits(list_general.spring[c]));
+          }
         }
         EXPECT_GT(touching, 500);
       }
