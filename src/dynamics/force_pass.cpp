@@ -381,7 +381,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   std::vector<Vec3>& branch = scratch.branch;
   const std::vector<Vec3>& image_velocity = scratch.image_velocity;
   const std::vector<std::int32_t>& touching = scratch.touching;
-  const std::int32_t* hit = touching.data();
+  [[maybe_unused]] const std::int32_t* hit = touching.data();  // (the rows' gather)
   const bool sheared = box.tilt_xy_rate != 0.0;
   const SphereOffset* offset = frames.offset.data();
   // Pass 2 for spheres anywhere in their bodies, or all at their centres (Centred: the offsets
@@ -400,9 +400,11 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     const double* const touch_x = scratch.touch_x.data();
     const double* const touch_y = scratch.touch_y.data();
     const double* const touch_z = scratch.touch_z.data();
+#ifdef SUPERDEM_LANE_ROWS
     const double* const touch_jump = scratch.touch_jump.data();
     const std::int32_t* const touch_i = scratch.touch_i.data();
     const std::int32_t* const touch_j = scratch.touch_j.data();
+#endif
     for (std::size_t start = 0; start < n_hit; start += lanes) {
       const int used = static_cast<int>(std::min<std::size_t>(lanes, n_hit - start));
 #ifdef SUPERDEM_LANE_ROWS
