@@ -316,8 +316,6 @@ std::size_t find_touching(const SystemState& state, const SphereFrames& frames, 
   // (The image velocity is a whole vector read from memory: a scalar put into a vector here
   // costs a failed store-to-load forward per contact, about a tenth of the kernel.)
   std::vector<Vec3>& image_velocity = scratch.image_velocity;
-  branch.resize(n_pairs);
-  image_velocity.resize(n_pairs);
   const PeriodicImages images(box);
   // The touching candidates' indices: a prefix of a buffer that only grows, so no step
   // zero-fills it (room for one more vector of lanes, which the row scan stores whole).
@@ -338,6 +336,9 @@ std::size_t find_touching(const SystemState& state, const SphereFrames& frames, 
     return touching_spheres(state, list, images, sheared, same, scratch);
   }
 #endif
+  // (Per pair, written only here: the row scan above compacts the touching pairs' instead.)
+  branch.resize(n_pairs);
+  image_velocity.resize(n_pairs);
   if (images.all_periodic() && !sheared) {  // (the usual box: a loop without branches)
     for (std::size_t p = 0; p < n_pairs; ++p) {
       const BodyPair& bp = list.body_pairs[p];

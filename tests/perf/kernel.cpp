@@ -216,7 +216,8 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   std::printf("# step: whole Simulation::step; kernel: compute_forces alone on the last step's list; x = step / kernel.\n"
-              "# scan*: the kernel's first pass alone (find_touching: branch vectors + distance test),\n"
+              "# scan*: the kernel's first pass alone (find_touching: branch vectors + distance test; for\n"
+              "#   one sphere per body also the touching pairs' compaction),\n"
               "#   law* = kernel - scan*.\n"
               "# rebld?: the rebuild test after a drift (centred spheres measure only when the move bound could reach\n"
               "#   the skin); builds: one list build times builds per step (b/step); other = step - every part timed.\n"
