@@ -5,8 +5,10 @@
 
 #include "boundary/periodic.hpp"
 
-#if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(SUPERDEM_SCALAR_GATHER)
+#ifdef __AVX512F__
 #include <immintrin.h>
+#endif
+#if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(SUPERDEM_SCALAR_GATHER)
 #define SUPERDEM_LANE_ROWS 1
 // (GCC 12's masked AVX-512 builtins take an undefined vector as their pass-through operand,
 // which -Wmaybe-uninitialized reports at every use: a known false report.)
@@ -102,18 +104,68 @@ struct PairGeometry {
   return normal_force * g.normal + t.force;
 }
 
+/// The lanes' values that the two halves of law_block share (locals: with the lanes' loops
+/// unrolled into whole vectors, they stay in registers).
+struct alignas(64) LawStage {
+  alignas(64) double nx[lanes], ny[lanes], nz[lanes], overlap[lanes];
+  alignas(64) double lix[lanes], liy[lanes], liz[lanes], ljx[lanes], ljy[lanes], ljz[lanes];
+  alignas(64) double fn[lanes], sx[lanes], sy[lanes], sz[lanes], dmx[lanes], dmy[lanes], dmz[lanes];
+  alignas(64) double s0x[lanes], s0y[lanes], s0z[lanes];  // the spring before its projection
+  alignas(64) double ftx[lanes], fty[lanes], ftz[lanes], force_squared[lanes], cap[lanes];
+};
+
+/// law_block's second half on lane l: the Coulomb cap (MaySlide), then the outputs. Without
+/// MaySlide the cap's square root and division are left out, which is exact where the lane does
+/// not slide: its scale would be 1 (x * 1.0 is x) and its spring would stay.
+template <bool MaySlide>
+[[gnu::always_inline]] inline void law_outputs(LawBlock& b, const LawStage& g, int l, double inv_kt) {
+  double sx = g.sx[l], sy = g.sy[l], sz = g.sz[l];
+  double ftx = g.ftx[l], fty = g.fty[l], ftz = g.ftz[l];
+  if constexpr (MaySlide) {
+    const double dmx = g.dmx[l], dmy = g.dmy[l], dmz = g.dmz[l];
+    const double s0x = g.s0x[l], s0y = g.s0y[l], s0z = g.s0z[l];
+    const bool spring_nonzero = s0x * s0x + s0y * s0y + s0z * s0z != 0.0;
+    const double force_squared = g.force_squared[l], cap = g.cap[l];
+    const bool sliding = force_squared > cap * cap;
+    // On the sliding lanes force_squared > 0, so the ratio is finite there; elsewhere it is
+    // computed from 1 and not used.
+    const double ratio = cap / std::sqrt(sliding ? force_squared : 1.0);
+    const double scale = sliding ? (spring_nonzero ? ratio : 0.0) : 1.0;
+    const bool reset = sliding && spring_nonzero;
+    sx = reset ? ratio * (sx + dmx * inv_kt) - dmx * inv_kt : sx;
+    sy = reset ? ratio * (sy + dmy * inv_kt) - dmy * inv_kt : sy;
+    sz = reset ? ratio * (sz + dmz * inv_kt) - dmz * inv_kt : sz;
+    ftx *= scale, fty *= scale, ftz *= scale;
+  }
+  const double nx = g.nx[l], ny = g.ny[l], nz = g.nz[l], fn = g.fn[l];
+  const double lix = g.lix[l], liy = g.liy[l], liz = g.liz[l];
+  const double ljx = g.ljx[l], ljy = g.ljy[l], ljz = g.ljz[l];
+  const double fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
+  b.f_x[l] = fx, b.f_y[l] = fy, b.f_z[l] = fz;
+  b.ti_x[l] = liy * fz - liz * fy, b.ti_y[l] = liz * fx - lix * fz, b.ti_z[l] = lix * fy - liy * fx;
+  b.tj_x[l] = ljy * fz - ljz * fy, b.tj_y[l] = ljz * fx - ljx * fz, b.tj_z[l] = ljx * fy - ljy * fx;
+  b.s_x[l] = sx, b.s_y[l] = sy, b.s_z[l] = sz;
+  b.n_x[l] = nx, b.n_y[l] = ny, b.n_z[l] = nz;
+  b.li_x[l] = lix, b.li_y[l] = liy, b.li_z[l] = liz;
+  b.overlap[l] = g.overlap[l];
+  b.normal_force[l] = fn;
+}
+
 /// The contact law of contact_force on each lane of a LawBlock: the arithmetic of
 /// normal_force_magnitude and tangential_force written once per lane, branch-free (the Coulomb
 /// cap is a select), so that the compiler evaluates the lanes as one vector. The selects are
-/// exact: they pick one of two finite values.
+/// exact: they pick one of two finite values. SkipCap: the cap is left out of a block where no
+/// lane slides (law_outputs); returns whether one did (true without SkipCap).
 ///
 /// Centred: every sphere sits at its body's centre (SphereFrames::all_centred), so the sphere
 /// offsets are zeros, not gathered; the arithmetic with literal zeros is the same, bit for bit.
 /// Uniform: moreover there is one shape, so every radius and every m_eff is the same number
 /// (`same`), not gathered either.
-template <bool ContactPoint, bool Update, bool Centred, bool Uniform>
-void law_block(LawBlock& b, const ContactParameters& p, double dt, const SameSpheres& same) {
+template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipCap>
+[[gnu::always_inline]] inline bool law_block(LawBlock& b, const ContactParameters& p, double dt,
+                                             const SameSpheres& same) {
   const double kn = p.kn, kt = p.kt, gn = p.gamma_n, gt = p.gamma_t, mu = p.mu, inv_kt = 1.0 / p.kt;
+  LawStage g;
 #pragma GCC ivdep
   for (int l = 0; l < lanes; ++l) {
     const double ax = Centred ? 0.0 : b.a_x[l], ay = Centred ? 0.0 : b.a_y[l], az = Centred ? 0.0 : b.a_z[l];
@@ -147,39 +199,46 @@ void law_block(LawBlock& b, const ContactParameters& p, double dt, const SameSph
     const double vtx = vx - vn * nx, vty = vy - vn * ny, vtz = vz - vn * nz;
     const double m = Uniform ? same.m_eff : b.m_eff[l];
     const double fn = kn * overlap - m * gn * vn;
-    // Tangential spring (tangential_force).
+    // Tangential spring (tangential_force); whether it is zero is asked before the projection.
     double sx = b.s_x[l], sy = b.s_y[l], sz = b.s_z[l];
     if constexpr (Update) {
       sx += vtx * dt, sy += vty * dt, sz += vtz * dt;
     }
-    const bool spring_nonzero = sx * sx + sy * sy + sz * sz != 0.0;
+    g.s0x[l] = sx, g.s0y[l] = sy, g.s0z[l] = sz;
     if constexpr (Update) {
       const double sn = sx * nx + sy * ny + sz * nz;
       sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
     }
     const double dmx = m * gt * vtx, dmy = m * gt * vty, dmz = m * gt * vtz;
-    double ftx = -(kt * sx + dmx), fty = -(kt * sy + dmy), ftz = -(kt * sz + dmz);
-    const double force_squared = ftx * ftx + fty * fty + ftz * ftz;
-    const double cap = mu * std::abs(fn);
-    const bool sliding = force_squared > cap * cap;
-    // On the sliding lanes force_squared > 0, so the ratio is finite there; elsewhere it is
-    // computed from 1 and not used.
-    const double ratio = cap / std::sqrt(sliding ? force_squared : 1.0);
-    const double scale = sliding ? (spring_nonzero ? ratio : 0.0) : 1.0;
-    const bool reset = sliding && spring_nonzero;
-    sx = reset ? ratio * (sx + dmx * inv_kt) - dmx * inv_kt : sx;
-    sy = reset ? ratio * (sy + dmy * inv_kt) - dmy * inv_kt : sy;
-    sz = reset ? ratio * (sz + dmz * inv_kt) - dmz * inv_kt : sz;
-    ftx *= scale, fty *= scale, ftz *= scale;
-    const double fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
-    b.f_x[l] = fx, b.f_y[l] = fy, b.f_z[l] = fz;
-    b.ti_x[l] = liy * fz - liz * fy, b.ti_y[l] = liz * fx - lix * fz, b.ti_z[l] = lix * fy - liy * fx;
-    b.tj_x[l] = ljy * fz - ljz * fy, b.tj_y[l] = ljz * fx - ljx * fz, b.tj_z[l] = ljx * fy - ljy * fx;
-    b.s_x[l] = sx, b.s_y[l] = sy, b.s_z[l] = sz;
-    b.n_x[l] = nx, b.n_y[l] = ny, b.n_z[l] = nz;
-    b.li_x[l] = lix, b.li_y[l] = liy, b.li_z[l] = liz;
-    b.overlap[l] = overlap;
-    b.normal_force[l] = fn;
+    const double ftx = -(kt * sx + dmx), fty = -(kt * sy + dmy), ftz = -(kt * sz + dmz);
+    g.force_squared[l] = ftx * ftx + fty * fty + ftz * ftz;
+    g.cap[l] = mu * std::abs(fn);
+    g.nx[l] = nx, g.ny[l] = ny, g.nz[l] = nz, g.overlap[l] = overlap;
+    g.lix[l] = lix, g.liy[l] = liy, g.liz[l] = liz, g.ljx[l] = ljx, g.ljy[l] = ljy, g.ljz[l] = ljz;
+    g.fn[l] = fn, g.sx[l] = sx, g.sy[l] = sy, g.sz[l] = sz, g.dmx[l] = dmx, g.dmy[l] = dmy, g.dmz[l] = dmz;
+    g.ftx[l] = ftx, g.fty[l] = fty, g.ftz[l] = ftz;
+    if constexpr (!SkipCap) law_outputs<true>(b, g, l, inv_kt);  // (one loop: the law as one piece)
+  }
+  if constexpr (!SkipCap) {
+    return true;
+  } else {
+#ifdef __AVX512F__
+    // (One compare of whole vectors: the compiler made the lanes' loop eight scalar ones.)
+    const __m512d cap = _mm512_load_pd(g.cap);
+    const bool any_sliding =
+        _mm512_cmp_pd_mask(_mm512_load_pd(g.force_squared), _mm512_mul_pd(cap, cap), _CMP_GT_OQ) != 0;
+#else
+    bool any_sliding = false;
+    for (int l = 0; l < lanes; ++l) any_sliding |= g.force_squared[l] > g.cap[l] * g.cap[l];
+#endif
+    if (any_sliding) {
+#pragma GCC ivdep
+      for (int l = 0; l < lanes; ++l) law_outputs<true>(b, g, l, inv_kt);
+    } else {
+#pragma GCC ivdep
+      for (int l = 0; l < lanes; ++l) law_outputs<false>(b, g, l, inv_kt);
+    }
+    return any_sliding;
   }
 }
 
@@ -390,13 +449,29 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   // Uniform spheres (centred, one shape): one radius and one m_eff, computed as the list does.
   const bool uniform = uniform_spheres(state, frames);
   const SameSpheres same = uniform ? same_spheres(state) : SameSpheres{};
-  const auto passes = [&]<bool Centred, bool Uniform>() {
+  // Whether the law may leave the Coulomb cap (its square root and division) out of the blocks
+  // where no lane slides (law_block's SkipCap): only when at most an eighth of the blocks slid
+  // in the last pass that tried it, every 256 passes otherwise. Where blocks slide
+  // unpredictably the branch is mispredicted, and costs more than the cap it saves (a sheared
+  // flow with half its blocks sliding ran 3% slower; the dense spheres, with 2%, 8% faster).
+  // Both ways give the same bits, so the choice, which is not checkpointed, changes no result.
+  const bool skip_cap = 8 * scratch.sliding_blocks <= scratch.blocks;
+  const auto passes = [&]<bool Centred, bool Uniform, bool SkipCap>() {
     // Pass 2: the contact law on the touching pairs, in list order, `lanes` at a time: gathered
     // into a LawBlock, evaluated lane-wise (law_block: the same arithmetic for every lane, so a
     // contact's force does not depend on its place in the list), then added to the bodies in list
     // order. A short last block repeats its last contact and drops the copies.
     LawBlock& block = scratch.block;
     std::int32_t last_pair = -1;
+    std::size_t sliding_blocks = 0;
+    const auto law = [&]<bool Skip>() {
+      if (contact_point) {
+        return update ? law_block<true, true, Centred, Uniform, Skip>(block, params, dt, same)
+                      : law_block<true, false, Centred, Uniform, Skip>(block, params, dt, same);
+      }
+      return update ? law_block<false, true, Centred, Uniform, Skip>(block, params, dt, same)
+                    : law_block<false, false, Centred, Uniform, Skip>(block, params, dt, same);
+    };
     const bool compacted = scratch.compacted;
     const double* const touch_x = scratch.touch_x.data();
     const double* const touch_y = scratch.touch_y.data();
@@ -513,12 +588,10 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         block.s_x[l] = xi.x(), block.s_y[l] = xi.y(), block.s_z[l] = xi.z();
       }
 #endif
-      if (contact_point) {
-        update ? law_block<true, true, Centred, Uniform>(block, params, dt, same)
-               : law_block<true, false, Centred, Uniform>(block, params, dt, same);
+      if (SkipCap) {
+        sliding_blocks += law.template operator()<true>();
       } else {
-        update ? law_block<false, true, Centred, Uniform>(block, params, dt, same)
-               : law_block<false, false, Centred, Uniform>(block, params, dt, same);
+        law.template operator()<false>();
       }
 #ifdef SUPERDEM_LANE_ROWS
       if (!observe && !options.records) {  // (a step's pass: the sums and the springs only)
@@ -590,13 +663,17 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         last_pair = p;
       }
     }
+    if (SkipCap || scratch.blocks == 0 || ++scratch.passes_since_try >= 256) {
+      scratch.blocks = (n_hit + lanes - 1) / lanes, scratch.sliding_blocks = SkipCap ? sliding_blocks : 0;
+      scratch.passes_since_try = 0;
+    }
   };
   if (uniform) {
-    passes.template operator()<true, true>();
+    skip_cap ? passes.template operator()<true, true, true>() : passes.template operator()<true, true, false>();
   } else if (frames.all_centred) {
-    passes.template operator()<true, false>();
+    skip_cap ? passes.template operator()<true, false, true>() : passes.template operator()<true, false, false>();
   } else {
-    passes.template operator()<false, false>();
+    skip_cap ? passes.template operator()<false, false, true>() : passes.template operator()<false, false, false>();
   }
   const std::size_t n_touching = n_hit;
   std::vector<std::int32_t> wall_bodies;  // (bodies with a wall contact, for `forced`)

@@ -65,6 +65,9 @@ struct ForceScratch {
   std::vector<double> touch_x, touch_y, touch_z, touch_jump;
   std::vector<std::int32_t> touch_i, touch_j;
   LawBlock block;                       ///< the contact law's lanes
+  /// For the force pass's choice of law (compute_forces): the blocks of the last pass that
+  /// tried leaving the cap out, how many of them slid, and the passes since one tried.
+  std::size_t blocks = 0, sliding_blocks = 0, passes_since_try = 0;
 };
 
 /// What the observer needs from a force evaluation (filled only when asked: it costs a little).

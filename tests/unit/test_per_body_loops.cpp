@@ -228,6 +228,66 @@ TEST(PerBodyLoops, TheCentredForcePassIsTheGeneralOneBitForBit) {
   }
 }
 
+TEST(PerBodyLoops, TheLawLeavesTheCoulombCapOutOfBlocksThatDoNotSlideBitForBit) {
+  // The force pass evaluates the law without the cap's square root and division in a block
+  // where no lane slides, when few blocks slid in its last try (ForceScratch::sliding_blocks).
+  // Five evaluations with springs carried, some blocks sliding and some not, in a sheared box
+  // and one at rest, both lever arms, uniform, centred and general spheres, observing or not:
+  // forces, torques and springs against the pass made to keep the cap in every block, bit for
+  // bit (the sign of a zero included).
+  const auto bits = [](const Vec3& v) {
+    std::array<std::uint64_t, 3> b;
+    std::memcpy(b.data(), v.data(), sizeof b);
+    return b;
+  };
+  for (const bool sheared : {false, true}) {
+    for (const int shapes : {1, 2}) {
+      for (const bool centred : {true, false}) {
+        for (const LeverArm arm : {LeverArm::contact_point, LeverArm::sphere_radius}) {
+          SystemState s = random_spheres(300, shapes, 10.0, 11);
+          for (std::size_t b = 0; b < s.bodies.size(); ++b) {  // (most pairs stick, a few slide)
+            s.bodies.velocity[b] *= b % 7 == 0 ? 1.0 : 1e-3;
+            s.bodies.angular_momentum[b] *= b % 7 == 0 ? 1.0 : 1e-3;
+          }
+          if (sheared) s.box.tilt_xy_rate = 0.3;
+          ContactParameters p;
+          p.mu = 0.5;
+          p.lever_arm = arm;
+          SphereFrames frames;
+          frames.layout(s);
+          frames.update(s);
+          frames.all_centred = centred;
+          ContactList list(0.1);
+          list.build(s, frames, -1);
+          SystemState s_capped = s;
+          ContactList list_capped = list;
+          WallContacts walls, walls_capped;
+          ForceScratch scratch, scratch_capped;
+          std::size_t blocks = 0, sliding = 0;
+          for (std::int64_t evaluation = 0; evaluation < 5; ++evaluation) {
+            const ForcePassOptions options{.observe = evaluation % 2 == 1};
+            scratch.blocks = scratch.sliding_blocks = 0;  // (leave the cap out where it can)
+            compute_forces(s, frames, list, walls, p, 1e-3, evaluation, options, scratch);
+            blocks += scratch.blocks, sliding += scratch.sliding_blocks;
+            scratch_capped.blocks = scratch_capped.sliding_blocks = 1;  // (keep it in every block)
+            compute_forces(s_capped, frames, list_capped, walls_capped, p, 1e-3, evaluation, options, scratch_capped);
+            for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+              ASSERT_EQ(bits(s.bodies.force[b]), bits(s_capped.bodies.force[b])) << "evaluation " << evaluation;
+              ASSERT_EQ(bits(s.bodies.torque[b]), bits(s_capped.bodies.torque[b])) << "evaluation " << evaluation;
+            }
+            for (std::size_t c = 0; c < list.spring.size(); ++c) {
+              ASSERT_EQ(bits(list.spring[c]), bits(list_capped.spring[c])) << "evaluation " << evaluation;
+            }
+          }
+          // Both kinds of block were evaluated.
+          EXPECT_GT(sliding, 0u) << sheared << shapes << centred;
+          EXPECT_LT(2 * sliding, blocks) << sheared << shapes << centred;
+        }
+      }
+    }
+  }
+}
+
 TEST(PerBodyLoops, TheMoveBoundSkipsOnlyAfterANotedDriftAndBelowItsLimitsMargin) {
   MoveBound bound(2.0);
   EXPECT_FALSE(bound.skip(1.0));  // nothing measured yet
