@@ -46,6 +46,21 @@ Vec3 unwrapped(const Box& box, const Bodies& bodies, std::size_t b) {
                                    n.z() * box.length.z());
 }
 
+/// A vector's three doubles as bits (so that -0 and +0 differ).
+std::array<std::uint64_t, 3> bits(const Vec3& v) {
+  std::array<std::uint64_t, 3> b;
+  std::memcpy(b.data(), v.data(), sizeof b);
+  return b;
+}
+
+/// The sphere frames of s, laid out and updated.
+SphereFrames frames_of(const SystemState& s) {
+  SphereFrames frames;
+  frames.layout(s);
+  frames.update(s);
+  return frames;
+}
+
 }  // namespace
 
 TEST(PerBodyLoops, TheKickIsHForceOverMassForEveryShape) {
@@ -117,9 +132,7 @@ TEST(PerBodyLoops, CentredSpheresAskForARebuildWhenTheTwoLargestMovesPassTheSkin
   for (bool across : {false, true}) {
     for (int movers : {1, 2}) {
       SystemState s = random_spheres(100, 2, 12.0, 11);
-      SphereFrames frames;
-      frames.layout(s);
-      frames.update(s);
+      SphereFrames frames = frames_of(s);
       ContactList list(skin);
       // Bodies 7 (and 8) move along a diagonal, across the periodic boundary in the second
       // round (the list must count the unwrapped move, not the wrapped jump of a box length).
@@ -166,11 +179,6 @@ TEST(PerBodyLoops, TheCentredForcePassIsTheGeneralOneBitForBit) {
   // the centred one. The centred pass runs twice, observing (the totals' scalar scatter) and
   // not (a step's: with AVX-512, the row scatter); all three must agree in every bit, the sign
   // of a zero included.
-  const auto bits = [](const Vec3& v) {
-    std::array<std::uint64_t, 3> b;
-    std::memcpy(b.data(), v.data(), sizeof b);
-    return b;
-  };
   for (const int box_kind : {0, 1, 2}) {
     for (const int shapes : {1, 2}) {
       for (const LeverArm arm : {LeverArm::contact_point, LeverArm::sphere_radius}) {
@@ -180,9 +188,7 @@ TEST(PerBodyLoops, TheCentredForcePassIsTheGeneralOneBitForBit) {
         ContactParameters p;
         p.mu = 0.3;
         p.lever_arm = arm;
-        SphereFrames frames;
-        frames.layout(s);
-        frames.update(s);
+        SphereFrames frames = frames_of(s);
         ASSERT_TRUE(frames.all_centred);
         ContactList list(0.1);
         list.build(s, frames, -1);
@@ -235,11 +241,6 @@ TEST(PerBodyLoops, TheLawLeavesTheCoulombCapOutOfBlocksThatDoNotSlideBitForBit) 
   // and one at rest, both lever arms, uniform, centred and general spheres, observing or not:
   // forces, torques and springs against the pass made to keep the cap in every block, bit for
   // bit (the sign of a zero included).
-  const auto bits = [](const Vec3& v) {
-    std::array<std::uint64_t, 3> b;
-    std::memcpy(b.data(), v.data(), sizeof b);
-    return b;
-  };
   for (const bool sheared : {false, true}) {
     for (const int shapes : {1, 2}) {
       for (const bool centred : {true, false}) {
@@ -253,9 +254,7 @@ TEST(PerBodyLoops, TheLawLeavesTheCoulombCapOutOfBlocksThatDoNotSlideBitForBit) 
           ContactParameters p;
           p.mu = 0.5;
           p.lever_arm = arm;
-          SphereFrames frames;
-          frames.layout(s);
-          frames.update(s);
+          SphereFrames frames = frames_of(s);
           frames.all_centred = centred;
           ContactList list(0.1);
           list.build(s, frames, -1);
@@ -313,9 +312,7 @@ TEST(PerBodyLoops, TheListMeasuresMovesAfterItForgetsThem) {
   // only once the moves are forgotten (what every engine accessor that can move bodies does).
   const double skin = 0.1;
   SystemState s = random_spheres(100, 1, 12.0, 5);
-  SphereFrames frames;
-  frames.layout(s);
-  frames.update(s);
+  SphereFrames frames = frames_of(s);
   ContactList list(skin);
   list.build(s, frames, -1);
   ASSERT_FALSE(list.needs_rebuild(s));  // measured: nothing moved
