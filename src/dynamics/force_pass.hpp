@@ -66,7 +66,8 @@ struct ForceScratch {
   std::vector<std::int32_t> touch_i, touch_j;
   LawBlock block;                       ///< the contact law's lanes
   /// For the force pass's choice of law (compute_forces): the blocks of the last pass that
-  /// tried leaving the cap out, how many of them slid, and the passes since one tried.
+  /// tried leaving the cap out and how many of them slid (reset to none slid, so that the next
+  /// pass tries again, after 256 passes that did not try), and the passes since one tried.
   std::size_t blocks = 0, sliding_blocks = 0, passes_since_try = 0;
 };
 

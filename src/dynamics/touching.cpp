@@ -1,8 +1,5 @@
 // Pass 1 of the force pass (compute_forces, force_pass.cpp): the list's candidates that touch
 // now, with their branch vectors (find_touching).
-#include <algorithm>
-#include <cmath>
-
 #include "boundary/periodic.hpp"
 #include "dynamics/force_pass.hpp"
 #include "dynamics/force_pass_parts.hpp"
