@@ -226,6 +226,28 @@ class SlurmCluster {
   pid_t munged_ = 0, ctld_ = 0, slurmd_ = 0;
 };
 
+/// Waits for `done` as long as `progress()` keeps changing: false after `stall` seconds without
+/// a change, or after `cap` seconds in all.
+bool wait_while_progressing(const std::function<bool()>& done, const std::function<std::uintmax_t()>& progress,
+                            double stall, double cap) {
+  using clock = std::chrono::steady_clock;
+  const auto began = clock::now();
+  auto changed = began;
+  std::uintmax_t last = progress();
+  while (!done()) {
+    const auto now = clock::now();
+    if (const std::uintmax_t p = progress(); p != last) {
+      last = p;
+      changed = now;
+    }
+    if (std::chrono::duration<double>(now - changed).count() > stall ||
+        std::chrono::duration<double>(now - began).count() > cap)
+      return done();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return true;
+}
+
 /// The bodies, springs and clock of a checkpoint equal another's, bit for bit.
 void expect_same_state(const std::string& got_file, const std::string& want_file) {
   const SystemState got = read_checkpoint(got_file).state, want = read_checkpoint(want_file).state;
@@ -256,11 +278,17 @@ void requeue_scenario(const std::string& name, const std::vector<std::string>& e
 
   // Two plain runs of an elastic gas of 216 spheres (no damping, no friction: it does not cool,
   // so its speed stays what is measured first): a short one (a fraction of a second) and a
-  // long one of about 80 s of stepping at the speed measured on the same system just before
-  // (7e4 steps/s here on one core). Slurm sends the warning at its first time-limit check (every
-  // 30 s) with at most `--signal-seconds` + 30 s left: with a one-minute limit and 5 s, between
-  // 25 s and 55 s into each run, so the long case is interrupted at least once even on a core
-  // 1.4 times faster than measured; the checkpoint takes milliseconds, well within the 5 s.
+  // long one of about 90 s of stepping at the speed measured just before. Slurm sends the
+  // warning at its first time-limit check (every 30 s) with at most `--signal-seconds` + 30 s
+  // left: with a one-minute limit and 5 s, between 25 s and 55 s into each run, so the long case
+  // is interrupted at least once even when it steps 1.6 times faster than measured (it stepped
+  // 1.3 times faster here); the checkpoint takes milliseconds, well within the 5 s.
+  //
+  // The speed is measured under the load the job will meet: the uninterrupted reference runs
+  // beside it, so two calibration runs go side by side and the slower one counts (CI measured
+  // 4.3e5 steps/s from one short run alone, and the job then stepped at 1.2e5 beside the
+  // reference and the other Slurm test: it needed six runs, past the deadline). A job slower
+  // than measured only needs more runs: the wait below lasts as long as the case makes progress.
   const std::string defaults = R"(
     "shapes": [{"name": "ball", "sphere": 1.0}],
     "bodies": [{"shape": "ball", "count": 216}],
@@ -268,13 +296,21 @@ void requeue_scenario(const std::string& name, const std::vector<std::string>& e
     "initial": {"speed": 1.0, "spin": 1.0},
     "contact": {"gamma_n": 0, "gamma_t": 0, "mu": 0},
     "seed": 1)";
-  std::ofstream(root + "/calibrate.json") << "{\"name\": \"calibrate\", \"steps\": 30000," << defaults << "}\n";
-  ASSERT_EQ(scenes::run_program({SUPERDEM_BINARY, "run", root + "/calibrate.json", "-o", root + "/calibrate"},
-                                root + "/calibrate.txt"),
-            0)
-      << scenes::slurp(root + "/calibrate.txt");
-  const double rate = read_json(root + "/calibrate/result.json")["performance"]["steps_per_second"].get<double>();
-  const long long_steps = std::max(200000L, 1000L * std::lround(80.0 * rate / 1000.0));
+  std::ofstream(root + "/calibrate.json") << "{\"name\": \"calibrate\", \"steps\": 200000," << defaults << "}\n";
+  double rate = 0.0;
+  {
+    std::vector<pid_t> runs;
+    for (const char* k : {"0", "1"})
+      runs.push_back(scenes::spawn({SUPERDEM_BINARY, "run", root + "/calibrate.json", "-o", root + "/calibrate" + k},
+                                   root + "/calibrate" + k + ".txt"));
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const std::string name = root + "/calibrate" + std::to_string(k);
+      ASSERT_EQ(scenes::wait_for(runs[k]), 0) << scenes::slurp(name + ".txt");
+      const double r = read_json(name + "/result.json")["performance"]["steps_per_second"].get<double>();
+      rate = k == 0 ? r : std::min(rate, r);
+    }
+  }
+  const long long_steps = std::max(200000L, 1000L * std::lround(90.0 * rate / 1000.0));
   const long every = std::max(1000L, 1000L * std::lround(10.0 * rate / 1000.0));  // a checkpoint every ~10 s
   const std::string short_id = "steps3000", long_id = "steps" + std::to_string(long_steps);
   const std::string file = root + "/slurm.json";
@@ -325,9 +361,22 @@ void requeue_scenario(const std::string& name, const std::vector<std::string>& e
   EXPECT_NE(status_mid.find("slurm jobs:"), std::string::npos) << status_mid;
   EXPECT_NE(status_mid.find(long_id + "  job " + job[long_id] + "  "), std::string::npos) << status_mid;
 
+  // Done, or still making progress: the long case's job.out and log grow at every restart and
+  // every logged step (~10 s of stepping); two minutes without either is a failure, and so is
+  // a quarter of an hour in all.
+  auto progress = [&] {
+    std::error_code ec;
+    std::uintmax_t bytes = 0;
+    for (const std::string& f : {dir + "/" + long_id + "/slurm/job.out", dir + "/" + long_id + "/log.txt"}) {
+      const std::uintmax_t n = fs::file_size(f, ec);
+      if (!ec) bytes += n;
+    }
+    return bytes;
+  };
   for (const std::string& id : {short_id, long_id})
-    ASSERT_TRUE(wait_until([&] { return fs::exists(dir + "/" + id + "/result.json") && !slurm_job_active(state_of(id)); },
-                           240.0))
+    ASSERT_TRUE(wait_while_progressing(
+        [&] { return fs::exists(dir + "/" + id + "/result.json") && !slurm_job_active(state_of(id)); }, progress,
+        120.0, 900.0))
         << id << ": " << state_of(id) << "\n"
         << scenes::slurp(dir + "/" + id + "/slurm/job.out") << "\nslurmctld.log:\n"
         << cluster.log("slurmctld.log");
