@@ -40,7 +40,24 @@ struct alignas(64) LawStage {
   alignas(64) double fn[lanes], sx[lanes], sy[lanes], sz[lanes], dmx[lanes], dmy[lanes], dmz[lanes];
   alignas(64) double s0x[lanes], s0y[lanes], s0z[lanes];  // the spring before its projection
   alignas(64) double ftx[lanes], fty[lanes], ftz[lanes], force_squared[lanes], cap[lanes];
+  alignas(64) double r[lanes], inv_r[lanes];  // the distance and its inverse (inverse_sqrt)
 };
+
+#ifdef __AVX512F__
+/// 1/sqrt(x) on eight lanes without the divider: the 14-bit estimate and two Newton steps,
+/// y (3/2 - x/2 y^2), each squaring the relative error (2^-14, 2^-27, then rounding). Not the
+/// correctly rounded value: at most 4.2e-16 from 1/sqrt(x) over 3.2e7 random x from 5e-4 to
+/// 8e3 (it differs in 43% of them), and r = x/sqrt(x) likewise. A square root and a division of
+/// eight doubles cost more: leaving them out made the dense spheres' kernel 3% faster (README,
+/// "Benchmarks").
+[[gnu::always_inline]] inline __m512d inverse_sqrt(__m512d x) {
+  const __m512d half_x = _mm512_mul_pd(_mm512_set1_pd(0.5), x), three_halves = _mm512_set1_pd(1.5);
+  __m512d y = _mm512_rsqrt14_pd(x);
+  y = _mm512_mul_pd(y, _mm512_fnmadd_pd(half_x, _mm512_mul_pd(y, y), three_halves));
+  y = _mm512_mul_pd(y, _mm512_fnmadd_pd(half_x, _mm512_mul_pd(y, y), three_halves));
+  return y;
+}
+#endif
 
 /// law_block's second half on lane l: the Coulomb cap (MaySlide), then the outputs. Without
 /// MaySlide the cap's square root and division are left out, which is exact where the lane does
@@ -94,6 +111,25 @@ template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipC
                                              const SameSpheres& same) {
   const double kn = p.kn, kt = p.kt, gn = p.gamma_n, gt = p.gamma_t, mu = p.mu, inv_kt = 1.0 / p.kt;
   LawStage g;
+  // The lanes' distances and their inverses from one inverse_sqrt of whole vectors (the centres'
+  // difference is computed again in the loop below, by the same operations: keeping it from
+  // here made the clumps' step 1.5-3% slower).
+#ifdef __AVX512F__
+  constexpr bool vector_inverse = true;
+  if constexpr (vector_inverse) {
+#pragma GCC ivdep
+    for (int l = 0; l < lanes; ++l) {
+      const double ax = Centred ? 0.0 : b.a_x[l], ay = Centred ? 0.0 : b.a_y[l], az = Centred ? 0.0 : b.a_z[l];
+      const double bx = Centred ? 0.0 : b.b_x[l], by = Centred ? 0.0 : b.b_y[l], bz = Centred ? 0.0 : b.b_z[l];
+      const double dx = b.branch_x[l] + ax - bx, dy = b.branch_y[l] + ay - by, dz = b.branch_z[l] + az - bz;
+      g.r[l] = dx * dx + dy * dy + dz * dz;
+    }
+    const __m512d r2 = _mm512_load_pd(g.r), inv_r = inverse_sqrt(r2);
+    _mm512_store_pd(g.inv_r, inv_r), _mm512_store_pd(g.r, _mm512_mul_pd(r2, inv_r));
+  }
+#else
+  constexpr bool vector_inverse = false;
+#endif
 #pragma GCC ivdep
   for (int l = 0; l < lanes; ++l) {
     const double ax = Centred ? 0.0 : b.a_x[l], ay = Centred ? 0.0 : b.a_y[l], az = Centred ? 0.0 : b.a_z[l];
@@ -103,8 +139,8 @@ template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipC
     const double dx = b.branch_x[l] + ax - bx;
     const double dy = b.branch_y[l] + ay - by;
     const double dz = b.branch_z[l] + az - bz;
-    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double inv_r = 1.0 / r;
+    const double r = vector_inverse ? g.r[l] : std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double inv_r = vector_inverse ? g.inv_r[l] : 1.0 / r;
     const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
     const double overlap = ar + br - r;
     // Levers from each body's centre to where the force acts.
