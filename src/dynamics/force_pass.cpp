@@ -113,7 +113,7 @@ template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipC
   LawStage g;
   // The lanes' distances and their inverses from one inverse_sqrt of whole vectors (the centres'
   // difference is computed again in the loop below, by the same operations: keeping it from
-  // here made the clumps' step 1.5-3% slower).
+  // here made the s = 3 clumps' step 1-4% slower).
 #ifdef __AVX512F__
   constexpr bool vector_inverse = true;
   if constexpr (vector_inverse) {
