@@ -47,9 +47,9 @@ struct alignas(64) LawStage {
 /// 1/sqrt(x) on eight lanes without the divider: the 14-bit estimate and two Newton steps,
 /// y (3/2 - x/2 y^2), each squaring the relative error (2^-14, 2^-27, then rounding). Not the
 /// correctly rounded value: at most 4.2e-16 from 1/sqrt(x) over 3.2e7 random x from 5e-4 to
-/// 8e3 (it differs in 43% of them), and r = x/sqrt(x) likewise. A square root and a division of
-/// eight doubles cost more: leaving them out made the dense spheres' kernel 3% faster (README,
-/// "Benchmarks").
+/// 8e3 (it differs in 43% of them), and the distance x y likewise. A square root and a
+/// division of eight doubles cost more: leaving them out made the dense spheres' kernel 3%
+/// faster (README, "Benchmarks").
 [[gnu::always_inline]] inline __m512d inverse_sqrt(__m512d x) {
   const __m512d half_x = _mm512_mul_pd(_mm512_set1_pd(0.5), x), three_halves = _mm512_set1_pd(1.5);
   __m512d y = _mm512_rsqrt14_pd(x);
@@ -116,7 +116,7 @@ template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipC
   // here made the s = 3 clumps' step 1-4% slower).
 #ifdef __AVX512F__
   constexpr bool vector_inverse = true;
-  if constexpr (vector_inverse) {
+  {
 #pragma GCC ivdep
     for (int l = 0; l < lanes; ++l) {
       const double ax = Centred ? 0.0 : b.a_x[l], ay = Centred ? 0.0 : b.a_y[l], az = Centred ? 0.0 : b.a_z[l];
