@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <thread>
 
@@ -297,18 +298,15 @@ void requeue_scenario(const std::string& name, const std::vector<std::string>& e
     "contact": {"gamma_n": 0, "gamma_t": 0, "mu": 0},
     "seed": 1)";
   std::ofstream(root + "/calibrate.json") << "{\"name\": \"calibrate\", \"steps\": 200000," << defaults << "}\n";
-  double rate = 0.0;
-  {
-    std::vector<pid_t> runs;
-    for (const char* k : {"0", "1"})
-      runs.push_back(scenes::spawn({SUPERDEM_BINARY, "run", root + "/calibrate.json", "-o", root + "/calibrate" + k},
-                                   root + "/calibrate" + k + ".txt"));
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      const std::string name = root + "/calibrate" + std::to_string(k);
-      ASSERT_EQ(scenes::wait_for(runs[k]), 0) << scenes::slurp(name + ".txt");
-      const double r = read_json(name + "/result.json")["performance"]["steps_per_second"].get<double>();
-      rate = k == 0 ? r : std::min(rate, r);
-    }
+  const std::string calibrations[] = {root + "/calibrate0", root + "/calibrate1"};
+  pid_t runs[2];
+  for (int k = 0; k < 2; ++k)
+    runs[k] = scenes::spawn({SUPERDEM_BINARY, "run", root + "/calibrate.json", "-o", calibrations[k]},
+                            calibrations[k] + ".txt");
+  double rate = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_EQ(scenes::wait_for(runs[k]), 0) << scenes::slurp(calibrations[k] + ".txt");
+    rate = std::min(rate, read_json(calibrations[k] + "/result.json")["performance"]["steps_per_second"].get<double>());
   }
   const long long_steps = std::max(200000L, 1000L * std::lround(90.0 * rate / 1000.0));
   const long every = std::max(1000L, 1000L * std::lround(10.0 * rate / 1000.0));  // a checkpoint every ~10 s
