@@ -123,7 +123,7 @@ TEST(CampaignResume, HardInterruptionsCompleteWithTheResultsOfAnUninterruptedRun
     const json want = read_json(root + "/reference/resume/" + id + "/result.json");
     EXPECT_EQ(got["final"], want["final"]) << id;
     EXPECT_EQ(got["case_digest"], want["case_digest"]) << id;
-    EXPECT_EQ(got["final"]["step"], 60000) << id;
+    EXPECT_EQ(got["final"]["step"], 1200000) << id;
   }
   fs::remove_all(root);
 }
@@ -149,7 +149,7 @@ TEST(CampaignResume, SigtermStopsTheCasesAtACheckpointAndTheyResume) {
   }
   EXPECT_FALSE(fs::exists(dir + "/" + ids[2]));  // not started once the signal came
   ASSERT_EQ(campaign({"run", fixture("resume.json"), "--jobs", "2", "--results", root + "/results"}, root + "/run2.txt"), 0);
-  for (const std::string& id : ids) EXPECT_EQ(read_json(dir + "/" + id + "/result.json")["final"]["step"], 60000);
+  for (const std::string& id : ids) EXPECT_EQ(read_json(dir + "/" + id + "/result.json")["final"]["step"], 1200000);
   EXPECT_NE(scenes::slurp(dir + "/" + ids[0] + "/log.txt").find("# resumed at step"), std::string::npos);
   fs::remove_all(root);
 }

@@ -198,7 +198,7 @@ TEST(SlurmSubmit, TheJobForwardsTermCheckpointsRequeuesAndTheNextRunFinishesTheC
     fake << "#!/bin/sh\nprintf '%s\\n' \"$*\" >>" << root << "/scontrol.txt\n";
   }
   fs::permissions(root + "/bin/scontrol", fs::perms::owner_all);
-  // resume.json's first case: 60000 steps, a few seconds, checkpointed every 3000 steps.
+  // resume.json's first case: 1200000 steps, about 1.4 s, checkpointed every 60000 steps.
   const Campaign c = read_campaign(fixture("resume.json"));
   const CampaignCase& one = c.cases.front();
   const std::string folder = root + "/results/resume/" + one.id;
