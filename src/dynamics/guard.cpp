@@ -261,8 +261,8 @@ RuntimeGuard::RuntimeGuard(const Simulation& sim, GuardSettings settings) : sett
 
 void RuntimeGuard::rebase(const Simulation& sim) {
   last_good_ = sim.snapshot();
-  lowest_energy_ = mechanical_energy(sim);
-  lowest_energy_step_ = sim.state().step;
+  has_energy_reference_ = !settings_.energy_may_grow;
+  if (has_energy_reference_) lowest_energy_ = mechanical_energy(sim), lowest_energy_step_ = sim.state().step;
 }
 
 bool RuntimeGuard::puts_energy_in(const Simulation& sim) {
@@ -274,10 +274,13 @@ bool RuntimeGuard::puts_energy_in(const Simulation& sim) {
 std::optional<GuardViolation> RuntimeGuard::check(const Simulation& sim) {
   std::optional<GuardViolation> v = find_non_finite(sim);
   if (!v) v = find_deep_overlap(sim, settings_);
+  // The energy is computed only where it is checked: it is an observe(), a force pass on copies,
+  // about half of a check's cost, and a run that may gain energy has no use for it.
+  const bool check_energy = !settings_.energy_may_grow;
   double energy = 0.0;
-  if (!v) {
+  if (!v && check_energy) {
     energy = mechanical_energy(sim);
-    if (!settings_.energy_may_grow && energy > lowest_energy_ * (1.0 + settings_.energy_growth)) {
+    if (has_energy_reference_ && energy > lowest_energy_ * (1.0 + settings_.energy_growth)) {
       // The body carrying the most kinetic energy is named: a blow-up or a bad rotation shows there first.
       const SystemState& s = sim.state();
       double most = -1.0;
@@ -312,10 +315,13 @@ std::optional<GuardViolation> RuntimeGuard::check(const Simulation& sim) {
                              v->safe_dt_basis, v->last_good_step);
     return v;
   }
-  if (settings_.energy_may_grow || energy < lowest_energy_) {
+  // (While energy may grow there is no reference: the first check after the caller says it may
+  // not takes one, so energy put in before that is not counted as growth.)
+  if (check_energy && (!has_energy_reference_ || energy < lowest_energy_)) {
     lowest_energy_ = energy;
     lowest_energy_step_ = sim.state().step;
   }
+  has_energy_reference_ = check_energy;
   last_good_ = sim.snapshot();
   return std::nullopt;
 }

@@ -87,7 +87,9 @@ class RuntimeGuard {
   const SystemState& last_good() const { return last_good_; }
 
   /// Takes the current state as good and restarts the energy reference (after the caller put
-  /// energy in on purpose, e.g. a protocol stage ended or the box was scaled).
+  /// energy in on purpose, e.g. a protocol stage ended or the box was scaled). While
+  /// settings().energy_may_grow the energy is neither computed nor kept: the first check after
+  /// the caller sets it false takes the reference.
   void rebase(const Simulation& sim);
 
   const GuardSettings& settings() const { return settings_; }
@@ -99,6 +101,7 @@ class RuntimeGuard {
  private:
   GuardSettings settings_;
   SystemState last_good_;
+  bool has_energy_reference_ = false;  ///< whether lowest_energy_ holds a checked value (not while energy may grow)
   double lowest_energy_ = 0.0;
   std::int64_t lowest_energy_step_ = 0;
 };

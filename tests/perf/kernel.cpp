@@ -204,9 +204,13 @@ int main(int argc, char** argv) {
     const double guard_check = time_per_call(repeats, 5, [] {}, [&] { (void)guard.check(*sim); });
     const double guard_observe = time_per_call(repeats, 5, [] {}, [&] { (void)sim->observe(); });
     const double guard_snapshot = time_per_call(repeats, 5, [] {}, [&] { (void)sim->snapshot(); });
-    if (std::getenv("SUPERDEM_GUARD_PARTS"))
-      std::printf("# %s guard check %.1f us: observe %.1f us, snapshot %.1f us\n", sc.name.c_str(), 1e6 * guard_check,
-                  1e6 * guard_observe, 1e6 * guard_snapshot);
+    if (std::getenv("SUPERDEM_GUARD_PARTS")) {
+      // (A protocol run's guard: energy may grow, so it is not computed.)
+      RuntimeGuard growing(*sim, GuardSettings{.energy_may_grow = true});
+      const double growing_check = time_per_call(repeats, 5, [] {}, [&] { (void)growing.check(*sim); });
+      std::printf("# %s guard check %.1f us: observe %.1f us, snapshot %.1f us; with energy_may_grow %.1f us\n",
+                  sc.name.c_str(), 1e6 * guard_check, 1e6 * guard_observe, 1e6 * guard_snapshot, 1e6 * growing_check);
+    }
     const double other = step - kernel - kicks - drift_time - wrap - frame_time - rebuild_test - build_share;
     std::printf("%-15s %8zu %8lld %8lld | %9.2f %9.2f %6.2f | %8.2f %8.2f %7.2f %7.2f %7.2f %7.2f %7.2f %7.2f | %8.2f %6.3f | %7.2f\n",
                 sc.name.c_str(), list.sphere_a.size(), static_cast<long long>(touching), static_cast<long long>(steps),

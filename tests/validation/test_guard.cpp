@@ -251,6 +251,18 @@ TEST(RuntimeGuard, EnergyMayGrowWhenTheCallerSaysSo) {
     sim.run(10);
     sim.mutable_state().bodies.angular_momentum[0] *= 1.2;  // energy x 1.44
     EXPECT_EQ(guard.check(sim).has_value(), !may_grow);
+    if (!may_grow) continue;
+    // The caller then says energy may no longer grow: the next check takes the reference (the
+    // spin-up before it is not growth), and energy put in after that stops the run.
+    guard.mutable_settings().energy_may_grow = false;
+    sim.run(10);
+    EXPECT_FALSE(guard.check(sim));
+    sim.run(10);
+    sim.mutable_state().bodies.angular_momentum[0] *= 1.2;
+    const std::optional<GuardViolation> v = guard.check(sim);
+    ASSERT_TRUE(v);
+    EXPECT_EQ(v->kind, GuardCheck::energy_growth);
+    EXPECT_TRUE(contains(v->message, "(step 20)")) << v->message;  // the reference's step
   }
   settings.gravity = Vec3(0, 0, -1);
   EXPECT_TRUE(RuntimeGuard::puts_energy_in(Simulation(s, settings)));
