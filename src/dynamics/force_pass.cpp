@@ -229,7 +229,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   const bool contact_point = params.lever_arm == LeverArm::contact_point;
 
   // Pass 1: which candidates touch, and the body pairs' branch vectors (find_touching).
-  const std::size_t n_hit = find_touching(state, frames, list, scratch);
+  const std::size_t n_hit = find_touching(state, frames, list, evaluation, scratch);
   std::vector<Vec3>& branch = scratch.branch;
   const std::vector<Vec3>& image_velocity = scratch.image_velocity;
   const std::vector<std::int32_t>& touching = scratch.touching;
@@ -272,6 +272,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     const double* const touch_jump = scratch.touch_jump.data();
     const std::int32_t* const touch_i = scratch.touch_i.data();
     const std::int32_t* const touch_j = scratch.touch_j.data();
+    const std::int32_t* const touch_keep = scratch.touch_keep.data();
 #endif
     for (std::size_t start = 0; start < n_hit; start += lanes) {
       const int used = static_cast<int>(std::min<std::size_t>(lanes, n_hit - start));
@@ -282,26 +283,32 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
       const std::int32_t* const pair_of = list.pair_of.data();
       const BodyPair* const body_pairs = list.body_pairs.data();
       std::int64_t* const last_touch = list.last_touch.data();
-      std::int32_t cand[lanes], pair[lanes], body_i[lanes], body_j[lanes];
-      bool keep[lanes];
-      for (int l = 0; l < lanes; ++l) {
-        const std::int32_t c = hit[start + static_cast<std::size_t>(std::min(l, used - 1))];
-        cand[l] = c;
-        if (compacted) {  // (padded: no clamp)
-          body_i[l] = touch_i[start + l], body_j[l] = touch_j[start + l];
-        } else {
+      // One sphere per body (compacted): the scan wrote the lanes' body slots and candidates in
+      // touching order, padded, and marked the touches (find_touching); they are read in place.
+      std::int32_t own_cand[lanes], pair[lanes], own_i[lanes], own_j[lanes];
+      const std::int32_t* cand = own_cand;
+      const std::int32_t* body_i = own_i;
+      const std::int32_t* body_j = own_j;
+      __mmask8 keep = 0;  // bit l: lane l's spring carries on
+      if (compacted) {
+        cand = hit + start, body_i = touch_i + start, body_j = touch_j + start;
+        const __m256i k = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(touch_keep + start));
+        keep = _mm256_test_epi32_mask(k, k);
+      } else {
+        for (int l = 0; l < lanes; ++l) {
+          const std::int32_t c = hit[start + static_cast<std::size_t>(std::min(l, used - 1))];
           const std::int32_t p = pair_of[c];
           const BodyPair& bp = body_pairs[p];
-          pair[l] = p, body_i[l] = bp.i, body_j[l] = bp.j;
+          own_cand[l] = c, pair[l] = p, own_i[l] = bp.i, own_j[l] = bp.j;
           if constexpr (!Uniform) block.m_eff[l] = bp.m_eff;
+          if constexpr (Centred && !Uniform) {
+            block.a_r[l] = offset[list.sphere_a[c]].radius, block.b_r[l] = offset[list.sphere_b[c]].radius;
+          }
+          // (A spring that did not touch at the previous evaluation restarts from zero; the
+          // copies padding a short last block see their contact as touched now, and are dropped.)
+          keep |= static_cast<__mmask8>((last_touch[c] == evaluation - 1) << l);
+          if (l < used) last_touch[c] = evaluation;
         }
-        if constexpr (Centred && !Uniform) {
-          block.a_r[l] = offset[list.sphere_a[c]].radius, block.b_r[l] = offset[list.sphere_b[c]].radius;
-        }
-        // (A spring that did not touch at the previous evaluation restarts from zero; the
-        // copies padding a short last block see their contact as touched now, and are dropped.)
-        keep[l] = last_touch[c] == evaluation - 1;
-        if (l < used) last_touch[c] = evaluation;
       }
       {
         using namespace lane_rows;
@@ -347,7 +354,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         store_lanes(wi, block.wi_x, block.wi_y, block.wi_z);
         const Lanes wj = gather([&](int l) { return load(omega[body_j[l]]); });
         store_lanes(wj, block.wj_x, block.wj_y, block.wj_z);
-        const Lanes xi = gather([&](int l) { return load_or_zero(spring[cand[l]], keep[l]); });
+        const Lanes xi = gather([&](int l) { return load_or_zero(spring[cand[l]], (keep >> l) & 1); });
         store_lanes(xi, block.s_x, block.s_y, block.s_z);
       }
 #else

@@ -55,15 +55,19 @@ struct alignas(64) LawBlock {
 struct ForceScratch {
   std::vector<Vec3> branch;             ///< per body pair: minimum-image X_i - X_j
   std::vector<Vec3> image_velocity;     ///< per body pair: velocity of j's image (x only, sheared box)
-  std::vector<std::int32_t> touching;   ///< candidates that touch now (a prefix; the buffer only grows)
+  /// The candidates that touch now (a prefix, padded as touch_* when compacted; the buffer only grows).
+  std::vector<std::int32_t> touching;
   /// Set by find_touching's row scan (one centred sphere per body, one shape, AVX-512VL): then
   /// `branch` and `image_velocity` are not written, and the touching candidates' own values are
   /// here instead, in touching order (entry k is candidate touching[k]): the branch vector's
-  /// x, y, z, the image velocity's x (sheared box), and the body slots i, j; each padded with
-  /// `lanes` copies of the last entry, so that the force pass reads whole vectors.
+  /// x, y, z, the image velocity's x (sheared box), the body slots i, j, and whether the spring
+  /// carries on (-1: the pair touched at the previous evaluation; 0: it restarts from zero; the
+  /// scan then marks the pair's last_touch, which it reads as whole vectors in list order, where
+  /// the force pass would read it one lane at a time); each padded with `lanes` copies of the
+  /// last entry, so that the force pass reads whole vectors.
   bool compacted = false;
   std::vector<double> touch_x, touch_y, touch_z, touch_jump;
-  std::vector<std::int32_t> touch_i, touch_j;
+  std::vector<std::int32_t> touch_i, touch_j, touch_keep;
   LawBlock block;                       ///< the contact law's lanes
   /// For the force pass's choice of law (compute_forces): the blocks of the last pass that
   /// tried leaving the cap out and how many of them slid (reset to none slid, so that the next
@@ -124,9 +128,10 @@ struct ForcePassOptions {
 /// body pairs' minimum-image branch vectors (and image velocities) into scratch.branch, or the
 /// touching ones' into scratch.touch_* (ForceScratch::compacted), and the candidates whose
 /// spheres overlap now, in list order, into a prefix of scratch.touching. Returns how many
-/// overlap.
-std::size_t find_touching(const SystemState& state, const SphereFrames& frames, const ContactList& list,
-                          ForceScratch& scratch);
+/// overlap. When compacted it also marks the touching candidates' last_touch with `evaluation`
+/// (compute_forces does it otherwise).
+std::size_t find_touching(const SystemState& state, const SphereFrames& frames, ContactList& list,
+                          std::int64_t evaluation, ForceScratch& scratch);
 
 /// Zeroes the bodies' forces and torques and accumulates all contact forces. `evaluation` tags
 /// this force evaluation (the step whose positions are used); a spring continues only when its

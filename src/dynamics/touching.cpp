@@ -41,8 +41,8 @@ std::size_t touching_candidates(const ContactList& list, const SphereFrames& fra
 /// pass needs of a touching pair (branch, image velocity, body slots) is compressed into the
 /// scratch's touch_* arrays in touching order, so that the pass reads them as whole vectors
 /// instead of gathering them (ForceScratch::compacted).
-std::size_t touching_spheres(const SystemState& state, const ContactList& list, const PeriodicImages& images,
-                             bool sheared, const SameSpheres& same, ForceScratch& scratch) {
+std::size_t touching_spheres(const SystemState& state, ContactList& list, const PeriodicImages& images, bool sheared,
+                             const SameSpheres& same, std::int64_t evaluation, ForceScratch& scratch) {
   using namespace lane_rows;
   const Vec3* const position = state.bodies.position.data();
   const BodyPair* const pairs = list.body_pairs.data();
@@ -50,7 +50,7 @@ std::size_t touching_spheres(const SystemState& state, const ContactList& list, 
   for (auto* v : {&scratch.touch_x, &scratch.touch_y, &scratch.touch_z, &scratch.touch_jump}) {
     if (v->size() < n + lanes) v->resize(n + lanes);
   }
-  for (auto* v : {&scratch.touch_i, &scratch.touch_j}) {
+  for (auto* v : {&scratch.touch_i, &scratch.touch_j, &scratch.touch_keep}) {
     if (v->size() < n + lanes) v->resize(n + lanes);
   }
   double* const out_x = scratch.touch_x.data();
@@ -59,7 +59,12 @@ std::size_t touching_spheres(const SystemState& state, const ContactList& list, 
   double* const out_jump = scratch.touch_jump.data();
   std::int32_t* const out_i = scratch.touch_i.data();
   std::int32_t* const out_j = scratch.touch_j.data();
+  std::int32_t* const out_keep = scratch.touch_keep.data();
   std::int32_t* const hit = scratch.touching.data();
+  // The springs' restarts (ForceScratch::touch_keep): a touching pair's spring carries on only
+  // if it also touched at the previous evaluation, and the pair is marked as touching now.
+  std::int64_t* const last_touch = list.last_touch.data();
+  const __m512i previous = _mm512_set1_epi64(evaluation - 1), now = _mm512_set1_epi64(evaluation);
   const double reach = same.radius + same.radius;
   const __m512d reach_squared = _mm512_set1_pd(reach * reach);
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -101,6 +106,9 @@ std::size_t touching_spheres(const SystemState& state, const ContactList& list, 
     put_slot(out_i, _mm256_load_si256(reinterpret_cast<const __m256i*>(slot_i)));
     put_slot(out_j, _mm256_load_si256(reinterpret_cast<const __m256i*>(slot_j)));
     put_slot(hit, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(c)), lane));
+    const __mmask8 kept = _mm512_mask_cmpeq_epi64_mask(touch, _mm512_loadu_si512(last_touch + c), previous);
+    _mm512_mask_storeu_epi64(last_touch + c, touch, now);
+    put_slot(out_keep, _mm256_maskz_mov_epi32(kept, _mm256_set1_epi32(-1)));
     n_hit += static_cast<std::size_t>(__builtin_popcount(touch));
   }
   for (; c < n; ++c) {
@@ -111,12 +119,16 @@ std::size_t touching_spheres(const SystemState& state, const ContactList& list, 
     out_i[n_hit] = pairs[c].i, out_j[n_hit] = pairs[c].j;
     const double dx = d.x() + 0.0 - 0.0, dy = d.y() + 0.0 - 0.0, dz = d.z() + 0.0 - 0.0;
     hit[n_hit] = static_cast<std::int32_t>(c);
-    n_hit += dx * dx + dy * dy + dz * dz < reach * reach;
+    out_keep[n_hit] = last_touch[c] == evaluation - 1 ? -1 : 0;
+    const bool touch = dx * dx + dy * dy + dz * dz < reach * reach;
+    if (touch) last_touch[c] = evaluation;
+    n_hit += touch;
   }
   // The padding: copies of the last touching entry (a short last block repeats it).
   for (std::size_t k = n_hit; n_hit > 0 && k < n_hit + lanes; ++k) {
     out_x[k] = out_x[n_hit - 1], out_y[k] = out_y[n_hit - 1], out_z[k] = out_z[n_hit - 1];
     out_jump[k] = out_jump[n_hit - 1], out_i[k] = out_i[n_hit - 1], out_j[k] = out_j[n_hit - 1];
+    out_keep[k] = out_keep[n_hit - 1], hit[k] = hit[n_hit - 1];
   }
   return n_hit;
 }
@@ -124,8 +136,8 @@ std::size_t touching_spheres(const SystemState& state, const ContactList& list, 
 
 }  // namespace
 
-std::size_t find_touching(const SystemState& state, const SphereFrames& frames, const ContactList& list,
-                          ForceScratch& scratch) {
+std::size_t find_touching(const SystemState& state, const SphereFrames& frames, ContactList& list,
+                          std::int64_t evaluation, ForceScratch& scratch) {
   const Bodies& bodies = state.bodies;
   const Box& box = state.box;
   // Per body pair: the minimum-image branch vector and the image's velocity jump (shear).
@@ -151,7 +163,7 @@ std::size_t find_touching(const SystemState& state, const SphereFrames& frames, 
   // One sphere per body and one candidate per pair: then candidate c is pair c.
   if (uniform && frames.offset.size() == bodies.size() && n_candidates == n_pairs) {
     scratch.compacted = true;
-    return touching_spheres(state, list, images, sheared, same, scratch);
+    return touching_spheres(state, list, images, sheared, same, evaluation, scratch);
   }
 #endif
   // (Per pair, written only here: the row scan above compacts the touching pairs' instead.)

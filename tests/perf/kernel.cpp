@@ -163,10 +163,13 @@ int main(int argc, char** argv) {
 
     // The kernel's first pass alone (find_touching: branch vectors and the candidate test),
     // to split scan from contact law.
+    // (On a copy of the list: for one sphere per body the scan marks the touching pairs.)
     ForceScratch scan_scratch;
+    ContactList scan_list = list;
     volatile std::size_t scan_hits = 0;
-    const double scan = time_per_call(repeats, steps, [] {},
-                                      [&] { scan_hits = find_touching(state, frames, list, scan_scratch); });
+    const double scan = time_per_call(repeats, steps, [] {}, [&] {
+      scan_hits = find_touching(state, frames, scan_list, state.step + 1, scan_scratch);
+    });
 
     // The other parts of the step, each on a copy of the state.
     Bodies bodies = state.bodies;
