@@ -260,7 +260,7 @@ RuntimeGuard::RuntimeGuard(const Simulation& sim, GuardSettings settings) : sett
 }
 
 void RuntimeGuard::rebase(const Simulation& sim) {
-  last_good_ = sim.snapshot();
+  take_last_good(sim);
   has_energy_reference_ = !settings_.energy_may_grow;
   if (has_energy_reference_) lowest_energy_ = mechanical_energy(sim), lowest_energy_step_ = sim.state().step;
 }
@@ -322,8 +322,18 @@ std::optional<GuardViolation> RuntimeGuard::check(const Simulation& sim) {
     lowest_energy_step_ = sim.state().step;
   }
   has_energy_reference_ = check_energy;
-  last_good_ = sim.snapshot();
+  take_last_good(sim);
   return std::nullopt;
+}
+
+void RuntimeGuard::take_last_good(const Simulation& sim) {
+  sim.snapshot_into(last_good_, false);
+  last_good_canonical_ = false;
+}
+
+const SystemState& RuntimeGuard::last_good() const {
+  if (!last_good_canonical_) sort_springs(last_good_.contact_history), last_good_canonical_ = true;
+  return last_good_;
 }
 
 }  // namespace superdem

@@ -84,7 +84,7 @@ class RuntimeGuard {
   std::optional<GuardViolation> check(const Simulation& sim);
 
   /// The state at the last passing check (a snapshot: canonical contact history, forces current).
-  const SystemState& last_good() const { return last_good_; }
+  const SystemState& last_good() const;
 
   /// Takes the current state as good and restarts the energy reference (after the caller put
   /// energy in on purpose, e.g. a protocol stage ended or the box was scaled). While
@@ -99,8 +99,13 @@ class RuntimeGuard {
   static bool puts_energy_in(const Simulation& sim);
 
  private:
+  void take_last_good(const Simulation& sim);
+
   GuardSettings settings_;
-  SystemState last_good_;
+  /// (Taken at every passing check, but read only when one fails: its contact history is put in
+  /// canonical order when last_good() is first asked for, not at every check.)
+  mutable SystemState last_good_;
+  mutable bool last_good_canonical_ = false;
   bool has_energy_reference_ = false;  ///< whether lowest_energy_ holds a checked value (not while energy may grow)
   double lowest_energy_ = 0.0;
   std::int64_t lowest_energy_step_ = 0;

@@ -151,14 +151,19 @@ std::vector<ContactRecord> Simulation::contacts() const {
 }
 
 SystemState Simulation::snapshot() const {
-  SystemState s = state_;
-  s.contact_history = list_.touching_springs(state_, frames_, state_.step);
-  for (const auto& [key, entry] : wall_contacts_.entries) {
+  SystemState s;
+  snapshot_into(s, true);
+  return s;
+}
+
+void Simulation::snapshot_into(SystemState& s, bool canonical) const {
+  s = state_;
+  list_.touching_springs(state_, frames_, state_.step, s.contact_history, canonical);
+  for (const auto& [key, entry] : wall_contacts_.entries) {  // (in key order: the canonical one)
     if (entry.last_touch != state_.step) continue;
     s.wall_history.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), entry.spring});
   }
   s.forces_current = true;
-  return s;
 }
 
 }  // namespace superdem

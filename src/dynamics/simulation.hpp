@@ -140,6 +140,9 @@ class Simulation : public Engine {
   void scale_box(const Vec3& factor) override;
   /// The state with the contact history in its canonical, id-keyed form (for checkpoints).
   SystemState snapshot() const override;
+  /// snapshot() into `out`, reusing its storage; the contact history is in list order unless
+  /// `canonical` (sort_springs puts it in order later): for a copy that may never be read.
+  void snapshot_into(SystemState& out, bool canonical) const;
   std::int64_t list_builds() const override { return list_.builds(); }
   std::size_t candidate_pairs() const override { return list_.sphere_a.size(); }
   std::uint64_t draw_random() override { return state_.rng(); }

@@ -500,6 +500,20 @@ bool ContactList::needs_rebuild(const SystemState& state) const {
 std::vector<ContactSpring> ContactList::touching_springs(const SystemState& state, const SphereFrames& frames,
                                                          std::int64_t step) const {
   std::vector<ContactSpring> out;
+  touching_springs(state, frames, step, out, true);
+  return out;
+}
+
+void sort_springs(std::vector<ContactSpring>& springs) {
+  std::sort(springs.begin(), springs.end(), [](const ContactSpring& a, const ContactSpring& b) {
+    return std::tie(a.body_i, a.body_j, a.sphere_i, a.sphere_j) <
+           std::tie(b.body_i, b.body_j, b.sphere_i, b.sphere_j);
+  });
+}
+
+void ContactList::touching_springs(const SystemState& state, const SphereFrames& frames, std::int64_t step,
+                                   std::vector<ContactSpring>& out, bool canonical) const {
+  out.clear();
   for (std::size_t c = 0; c < sphere_a.size(); ++c) {
     if (last_touch[c] != step) continue;
     const BodyPair& bp = body_pairs[pair_of[c]];
@@ -507,11 +521,7 @@ std::vector<ContactSpring> ContactList::touching_springs(const SystemState& stat
     std::int32_t si = frames.sphere_in_shape[sphere_a[c]], sj = frames.sphere_in_shape[sphere_b[c]];
     out.push_back({bi, bj, si, sj, spring[c]});
   }
-  std::sort(out.begin(), out.end(), [](const ContactSpring& a, const ContactSpring& b) {
-    return std::tie(a.body_i, a.body_j, a.sphere_i, a.sphere_j) <
-           std::tie(b.body_i, b.body_j, b.sphere_i, b.sphere_j);
-  });
-  return out;
+  if (canonical) sort_springs(out);
 }
 
 void ContactList::restore_springs(const SystemState& state, const SphereFrames& frames,

@@ -157,9 +157,13 @@ class ContactList {
   /// the only sphere offsets the force pass reads between bodies (SphereFrames::update_listed).
   std::vector<int> listed_spheres;
 
-  /// The springs of candidates that touched at `step`, keyed by global ids (for checkpoints).
+  /// The springs of candidates that touched at `step`, keyed by global ids (for checkpoints),
+  /// in their canonical order (sort_springs).
   std::vector<ContactSpring> touching_springs(const SystemState& state, const SphereFrames& frames,
                                               std::int64_t step) const;
+  /// The same into `out`, reusing its storage; in list order unless `canonical`.
+  void touching_springs(const SystemState& state, const SphereFrames& frames, std::int64_t step,
+                        std::vector<ContactSpring>& out, bool canonical) const;
   /// Installs springs (keyed by ids) as having touched at `step`; unknown keys are an error.
   void restore_springs(const SystemState& state, const SphereFrames& frames,
                        const std::vector<ContactSpring>& springs, std::int64_t step);
@@ -191,5 +195,9 @@ class ContactList {
   std::vector<int> near_i_, near_j_;
   std::vector<double> near_x_, near_y_, near_z_, near_r_;
 };
+
+/// Puts springs in the canonical order of SystemState::contact_history: by (body_i, body_j,
+/// sphere_i, sphere_j).
+void sort_springs(std::vector<ContactSpring>& springs);
 
 }  // namespace superdem
