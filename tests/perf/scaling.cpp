@@ -37,6 +37,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -194,7 +195,22 @@ Row measure(const std::string& series, const Rung& rung, std::int64_t n, int rep
 }
 
 
-void write_plot(const std::string& dir, const std::string& n_clump, std::int64_t ladder_bodies) {
+/// The ladder's body count as the CSV's ladder rows give it ("varied" if they differ; an
+/// --append run without the ladder keeps the rows of an earlier one).
+std::string ladder_bodies_in(const std::string& csv) {
+  std::set<std::string> counts;
+  std::stringstream in(csv);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("ladder,", 0) != 0) continue;
+    std::stringstream fields(line);
+    std::string field;
+    for (int k = 0; k < 6; ++k) std::getline(fields, field, ',');
+    counts.insert(field);
+  }
+  return counts.size() == 1 ? *counts.begin() + " bodies" : counts.empty() ? "no rows" : "bodies varied";
+}
+
+void write_plot(const std::string& dir, const std::string& n_clump, const std::string& ladder_bodies) {
   std::ofstream gp(dir + "/scaling.gp");
   gp << "# Made by tests/perf/scaling.cpp: gnuplot scaling.gp (in this folder)\n"
         "set datafile separator ','\n"
@@ -207,22 +223,22 @@ void write_plot(const std::string& dir, const std::string& n_clump, std::int64_t
         "set key bottom left\n"
         "sel(series, s) = (strcol(1) eq series && $3 == s) ? 1 : 0\n"
         "do for [t in 'png svg'] {\n"
-        "  if (t eq 'png') { set terminal pngcairo size 1400,560 font ',11'; set output 'scaling.png' }\n"
-        "  else { set terminal svg size 1400,560 font ',11'; set output 'scaling.svg' }\n"
+        "  if (t eq 'png') { set terminal pngcairo size 1400,620 font ',11'; set output 'scaling.png' }\n"
+        "  else { set terminal svg size 1400,620 font ',11'; set output 'scaling.svg' }\n"
         "  set multiplot layout 1,2\n";
-  gp << fmt::format("  set title 'body-steps/s against N (s = 6, {}, dense, mu 0.5, 1 core)' noenhanced\n", n_clump);
-  gp << "  set key top right\n  set xlabel 'bodies N'\n  set ylabel 'body-steps/s (solid)'\n  set xrange [70:30000]\n  set yrange [*:*]\n"
+  gp << "  set title 'against N (s = 6, dense, mu 0.5, 1 core)'\n";
+  gp << "  set key below Left reverse maxrows 2\n  set bmargin 9\n  set xlabel 'bodies N'\n  set ylabel 'body-steps/s (solid)'\n  set xrange [70:30000]\n  set yrange [*:*]\n"
         "  plot 'scaling.csv' every ::1 using ($6):(sel('N',6) ? $9 : 1/0) with linespoints lw 2 pt 7 lc rgb '#1b9e77' "
-        "title 'body-steps/s, compressed gas (s6_f0.95, 60 spheres)' noenhanced, \\\n"
+        "title 'body-steps/s, compressed gas (" + n_clump + ", 60 spheres)' noenhanced, \\\n"
         "       'scaling.csv' every ::1 using ($6):(sel('N-anchor',6) ? $9 : 1/0) with linespoints lw 2 pt 9 lc rgb "
         "'#e7298a' title 'body-steps/s, anchors jammed packing tiled (229 spheres)', \\\n"
         "       'scaling.csv' every ::1 using ($6):(sel('N-anchor',6) ? $10 : 1/0) with linespoints lw 2 pt 8 dt 2 lc rgb "
         "'#e7298a' title 'sphere-steps/s, anchors tiled' axes x1y2, \\\n"
         "       'scaling.csv' every ::1 using ($6):(sel('N',6) ? $10 : 1/0) with linespoints lw 2 pt 5 dt 2 lc rgb "
-        "'#7570b3' title 'sphere-steps/s' axes x1y2\n";
-  gp << fmt::format("  set title 'against spheres per clump ({} bodies, dense, mu 0.5, 1 core)' noenhanced\n",
+        "'#7570b3' title 'sphere-steps/s, compressed gas' axes x1y2\n";
+  gp << fmt::format("  set title 'against spheres per clump ({}, dense, mu 0.5, 1 core)' noenhanced\n",
                     ladder_bodies);
-  gp << "  set key bottom left\n  set xlabel 'spheres per clump'\n  set xrange [0.8:300]\n"
+  gp << "  set key below Left reverse maxrows 2\n  set bmargin 9\n  set xlabel 'spheres per clump'\n  set xrange [0.8:300]\n"
         "  plot 'scaling.csv' every ::1 using ($4):(sel('ladder',6) ? $9 : 1/0) with linespoints lw 2 pt 7 lc rgb "
         "'#1b9e77' title 's = 6 body-steps/s', \\\n"
         "       'scaling.csv' every ::1 using ($4):(sel('ladder',3) ? $9 : 1/0) with linespoints lw 2 pt 7 lc rgb "
@@ -376,8 +392,8 @@ int main(int argc, char** argv) {
     else
       for (const std::string& f : fresh) text += f + "\n";
     std::ofstream(path) << text;
+    write_plot(out, std::filesystem::path(n_rung.file).stem().string(), ladder_bodies_in(text));
   }
-  write_plot(out, std::filesystem::path(n_rung.file).stem().string(), ladder_bodies);
   const int rc = run_in_folder({"gnuplot", "scaling.gp"}, out);
   if (rc != 0) std::fprintf(stderr, "scaling: gnuplot failed (%d)\n", rc);
   std::printf("wrote %s/scaling.{csv,gp,png,svg}\n", out.c_str());
