@@ -248,7 +248,8 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   // flow with half its blocks sliding ran 3% slower; the dense spheres, with 2%, 8% faster).
   // Both ways give the same bits, so the choice, which is not checkpointed, changes no result.
   const bool skip_cap = 8 * scratch.sliding_blocks <= scratch.blocks;
-  const auto passes = [&]<bool Centred, bool Uniform, bool SkipCap>() {
+  // Compacted: one sphere per body, the scan's touch_* arrays (find_touching; only when Uniform).
+  const auto passes = [&]<bool Centred, bool Uniform, bool SkipCap, bool Compacted>() {
     // Pass 2: the contact law on the touching pairs, in list order, `lanes` at a time: gathered
     // into a LawBlock, evaluated lane-wise (law_block: the same arithmetic for every lane, so a
     // contact's force does not depend on its place in the list), then added to the bodies in list
@@ -264,7 +265,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
       return update ? law_block<false, true, Centred, Uniform, Skip>(block, params, dt, same)
                     : law_block<false, false, Centred, Uniform, Skip>(block, params, dt, same);
     };
-    const bool compacted = scratch.compacted;
+    constexpr bool compacted = Compacted;
     const double* const touch_x = scratch.touch_x.data();
     const double* const touch_y = scratch.touch_y.data();
     const double* const touch_z = scratch.touch_z.data();
@@ -283,30 +284,32 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
       const std::int32_t* const pair_of = list.pair_of.data();
       const BodyPair* const body_pairs = list.body_pairs.data();
       std::int64_t* const last_touch = list.last_touch.data();
-      // One sphere per body (compacted): the scan wrote the lanes' body slots and candidates in
-      // touching order, padded, and marked the touches (find_touching); they are read in place.
-      std::int32_t own_cand[lanes], pair[lanes], own_i[lanes], own_j[lanes];
-      const std::int32_t* cand = own_cand;
-      const std::int32_t* body_i = own_i;
-      const std::int32_t* body_j = own_j;
-      __mmask8 keep = 0;  // bit l: lane l's spring carries on
-      if (compacted) {
-        cand = hit + start, body_i = touch_i + start, body_j = touch_j + start;
+      std::int32_t cand[lanes], pair[lanes], body_i[lanes], body_j[lanes];
+      bool keep[lanes];
+      if constexpr (Compacted) {
+        // One sphere per body: the scan wrote the lanes' candidates, body slots and restarts in
+        // touching order, padded, and marked the touches (find_touching): whole-vector copies.
+        const auto copy = [&](std::int32_t* to, const std::int32_t* from) {
+          const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(from));
+          _mm256_storeu_si256(reinterpret_cast<__m256i*>(to), v);
+        };
+        copy(cand, hit + start), copy(body_i, touch_i + start), copy(body_j, touch_j + start);
         const __m256i k = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(touch_keep + start));
-        keep = _mm256_test_epi32_mask(k, k);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(keep), _mm256_cvtepi32_epi8(k));  // (1 or 0: bools)
       } else {
         for (int l = 0; l < lanes; ++l) {
           const std::int32_t c = hit[start + static_cast<std::size_t>(std::min(l, used - 1))];
+          cand[l] = c;
           const std::int32_t p = pair_of[c];
           const BodyPair& bp = body_pairs[p];
-          own_cand[l] = c, pair[l] = p, own_i[l] = bp.i, own_j[l] = bp.j;
+          pair[l] = p, body_i[l] = bp.i, body_j[l] = bp.j;
           if constexpr (!Uniform) block.m_eff[l] = bp.m_eff;
           if constexpr (Centred && !Uniform) {
             block.a_r[l] = offset[list.sphere_a[c]].radius, block.b_r[l] = offset[list.sphere_b[c]].radius;
           }
           // (A spring that did not touch at the previous evaluation restarts from zero; the
           // copies padding a short last block see their contact as touched now, and are dropped.)
-          keep |= static_cast<__mmask8>((last_touch[c] == evaluation - 1) << l);
+          keep[l] = last_touch[c] == evaluation - 1;
           if (l < used) last_touch[c] = evaluation;
         }
       }
@@ -354,7 +357,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         store_lanes(wi, block.wi_x, block.wi_y, block.wi_z);
         const Lanes wj = gather([&](int l) { return load(omega[body_j[l]]); });
         store_lanes(wj, block.wj_x, block.wj_y, block.wj_z);
-        const Lanes xi = gather([&](int l) { return load_or_zero(spring[cand[l]], (keep >> l) & 1); });
+        const Lanes xi = gather([&](int l) { return load_or_zero(spring[cand[l]], keep[l]); });
         store_lanes(xi, block.s_x, block.s_y, block.s_z);
       }
 #else
@@ -467,12 +470,18 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
       scratch.passes_since_try = 0;
     }
   };
-  if (uniform) {
-    skip_cap ? passes.template operator()<true, true, true>() : passes.template operator()<true, true, false>();
+  if (uniform && scratch.compacted) {
+    skip_cap ? passes.template operator()<true, true, true, true>()
+             : passes.template operator()<true, true, false, true>();
+  } else if (uniform) {
+    skip_cap ? passes.template operator()<true, true, true, false>()
+             : passes.template operator()<true, true, false, false>();
   } else if (frames.all_centred) {
-    skip_cap ? passes.template operator()<true, false, true>() : passes.template operator()<true, false, false>();
+    skip_cap ? passes.template operator()<true, false, true, false>()
+             : passes.template operator()<true, false, false, false>();
   } else {
-    skip_cap ? passes.template operator()<false, false, true>() : passes.template operator()<false, false, false>();
+    skip_cap ? passes.template operator()<false, false, true, false>()
+             : passes.template operator()<false, false, false, false>();
   }
   const std::size_t n_touching = n_hit;
   std::vector<std::int32_t> wall_bodies;  // (bodies with a wall contact, for `forced`)

@@ -61,7 +61,7 @@ struct ForceScratch {
   /// `branch` and `image_velocity` are not written, and the touching candidates' own values are
   /// here instead, in touching order (entry k is candidate touching[k]): the branch vector's
   /// x, y, z, the image velocity's x (sheared box), the body slots i, j, and whether the spring
-  /// carries on (-1: the pair touched at the previous evaluation; 0: it restarts from zero; the
+  /// carries on (1: the pair touched at the previous evaluation; 0: it restarts from zero; the
   /// scan then marks the pair's last_touch, which it reads as whole vectors in list order, where
   /// the force pass would read it one lane at a time); each padded with `lanes` copies of the
   /// last entry, so that the force pass reads whole vectors.

@@ -108,7 +108,7 @@ std::size_t touching_spheres(const SystemState& state, ContactList& list, const 
     put_slot(hit, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(c)), lane));
     const __mmask8 kept = _mm512_mask_cmpeq_epi64_mask(touch, _mm512_loadu_si512(last_touch + c), previous);
     _mm512_mask_storeu_epi64(last_touch + c, touch, now);
-    put_slot(out_keep, _mm256_maskz_mov_epi32(kept, _mm256_set1_epi32(-1)));
+    put_slot(out_keep, _mm256_maskz_mov_epi32(kept, _mm256_set1_epi32(1)));
     n_hit += static_cast<std::size_t>(__builtin_popcount(touch));
   }
   for (; c < n; ++c) {
@@ -119,7 +119,7 @@ std::size_t touching_spheres(const SystemState& state, ContactList& list, const 
     out_i[n_hit] = pairs[c].i, out_j[n_hit] = pairs[c].j;
     const double dx = d.x() + 0.0 - 0.0, dy = d.y() + 0.0 - 0.0, dz = d.z() + 0.0 - 0.0;
     hit[n_hit] = static_cast<std::int32_t>(c);
-    out_keep[n_hit] = last_touch[c] == evaluation - 1 ? -1 : 0;
+    out_keep[n_hit] = last_touch[c] == evaluation - 1;
     const bool touch = dx * dx + dy * dy + dz * dz < reach * reach;
     if (touch) last_touch[c] = evaluation;
     n_hit += touch;
