@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <random>
 
@@ -267,10 +269,16 @@ TEST(Restart, FreshProcessFromCheckpointFileIsBitIdentical) {
 TEST(Restart, SigkillAtRandomMomentsAlwaysResumesToTheSameEnd) {
   const std::string dir = scenes::fresh_folder("kill");
   const std::string case_file = write_case(dir, dense_case(3000, 5));
+  const auto started = std::chrono::steady_clock::now();
   ASSERT_EQ(scenes::run_program({SUPERDEM_BINARY, "run", case_file, "-o", dir + "/straight"}), 0);
+  const double straight_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   const std::string reference = checksum_of(dir + "/straight/checkpoints/checkpoint_000000003000.h5");
+  // The kills come at random moments from 1/64 to 1/8 of the straight run's time (50 to 400 ms
+  // when it took 3.2 s, as here on 2026-12-24): twelve of them add up to about 0.84 of it, so the
+  // run cannot finish before they land however fast the engine and the disk are.
   std::mt19937 rng(2026);
-  std::uniform_int_distribution<int> delay_ms(50, 400);
+  std::uniform_int_distribution<int> delay_ms(std::max(1, static_cast<int>(straight_ms / 64)),
+                                              std::max(2, static_cast<int>(straight_ms / 8)));
   int kills = 0, partial_left = 0, attempts = 0;
   const std::string out = dir + "/killed";
   while (!std::filesystem::exists(out + "/result.json") && attempts < 60) {
@@ -293,8 +301,9 @@ TEST(Restart, SigkillAtRandomMomentsAlwaysResumesToTheSameEnd) {
   ASSERT_TRUE(std::filesystem::exists(out + "/result.json"));
   EXPECT_GE(kills, 10);
   EXPECT_EQ(checksum_of(out + "/checkpoints/checkpoint_000000003000.h5"), reference);
-  std::printf("kill test: %d SIGKILLs (%d left a partial checkpoint behind), %d launches; final state identical\n", kills,
-              partial_left, attempts);
+  std::printf("kill test: %d SIGKILLs (%d left a partial checkpoint behind), %d launches, each killed %d to %d ms after it began "
+              "(the straight run %.0f ms); final state identical\n",
+              kills, partial_left, attempts, delay_ms.min(), delay_ms.max(), straight_ms);
 }
 
 TEST(Restart, SigtermWritesACheckpointAndExitsWithItsOwnCode) {
