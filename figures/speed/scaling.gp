@@ -6,15 +6,14 @@ set ytics nomirror
 set y2tics
 set y2label 'sphere-steps/s (dashed)'
 set grid
-set key bottom left
+set key below Left reverse maxrows 2
+set bmargin 9
 sel(series, s) = (strcol(1) eq series && $3 == s) ? 1 : 0
 do for [t in 'png svg'] {
   if (t eq 'png') { set terminal pngcairo size 1400,620 font ',11'; set output 'scaling.png' }
   else { set terminal svg size 1400,620 font ',11'; set output 'scaling.svg' }
   set multiplot layout 1,2
   set title 'against N (s = 6, dense, mu 0.5, 1 core)'
-  set key below Left reverse maxrows 2
-  set bmargin 9
   set xlabel 'bodies N'
   set ylabel 'body-steps/s (solid)'
   set xrange [70:30000]
@@ -24,8 +23,6 @@ do for [t in 'png svg'] {
        'scaling.csv' every ::1 using ($6):(sel('N-anchor',6) ? $10 : 1/0) with linespoints lw 2 pt 8 dt 2 lc rgb '#e7298a' title 'sphere-steps/s, anchors tiled' axes x1y2, \
        'scaling.csv' every ::1 using ($6):(sel('N',6) ? $10 : 1/0) with linespoints lw 2 pt 5 dt 2 lc rgb '#7570b3' title 'sphere-steps/s, compressed gas' axes x1y2
   set title 'against spheres per clump (200 bodies, dense, mu 0.5, 1 core)' noenhanced
-  set key below Left reverse maxrows 2
-  set bmargin 9
   set xlabel 'spheres per clump'
   set xrange [0.8:300]
   plot 'scaling.csv' every ::1 using ($4):(sel('ladder',6) ? $9 : 1/0) with linespoints lw 2 pt 7 lc rgb '#1b9e77' title 's = 6 body-steps/s', \

@@ -195,19 +195,28 @@ Row measure(const std::string& series, const Rung& rung, std::int64_t n, int rep
 }
 
 
+/// A scaling.csv row's series and body count (its first and sixth fields).
+std::pair<std::string, long long> series_and_bodies(const std::string& line) {
+  std::stringstream in(line);
+  std::string series, clump, s, spheres, exposed, bodies;
+  std::getline(in, series, ',');
+  std::getline(in, clump, ',');
+  std::getline(in, s, ',');
+  std::getline(in, spheres, ',');
+  std::getline(in, exposed, ',');
+  std::getline(in, bodies, ',');
+  return std::make_pair(series, bodies.empty() ? 0LL : std::stoll(bodies));
+}
+
 /// The ladder's body count as the CSV's ladder rows give it ("varied" if they differ; an
 /// --append run without the ladder keeps the rows of an earlier one).
 std::string ladder_bodies_in(const std::string& csv) {
-  std::set<std::string> counts;
+  std::set<long long> counts;
   std::stringstream in(csv);
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("ladder,", 0) != 0) continue;
-    std::stringstream fields(line);
-    std::string field;
-    for (int k = 0; k < 6; ++k) std::getline(fields, field, ',');
-    counts.insert(field);
+    if (line.rfind("ladder,", 0) == 0) counts.insert(series_and_bodies(line).second);  // (not the header)
   }
-  return counts.size() == 1 ? *counts.begin() + " bodies" : counts.empty() ? "no rows" : "bodies varied";
+  return counts.size() == 1 ? std::to_string(*counts.begin()) + " bodies" : counts.empty() ? "no rows" : "bodies varied";
 }
 
 void write_plot(const std::string& dir, const std::string& n_clump, const std::string& ladder_bodies) {
@@ -220,14 +229,15 @@ void write_plot(const std::string& dir, const std::string& n_clump, const std::s
         "set y2tics\n"
         "set y2label 'sphere-steps/s (dashed)'\n"
         "set grid\n"
-        "set key bottom left\n"
+        "set key below Left reverse maxrows 2\n"
+        "set bmargin 9\n"
         "sel(series, s) = (strcol(1) eq series && $3 == s) ? 1 : 0\n"
         "do for [t in 'png svg'] {\n"
         "  if (t eq 'png') { set terminal pngcairo size 1400,620 font ',11'; set output 'scaling.png' }\n"
         "  else { set terminal svg size 1400,620 font ',11'; set output 'scaling.svg' }\n"
         "  set multiplot layout 1,2\n";
   gp << "  set title 'against N (s = 6, dense, mu 0.5, 1 core)'\n";
-  gp << "  set key below Left reverse maxrows 2\n  set bmargin 9\n  set xlabel 'bodies N'\n  set ylabel 'body-steps/s (solid)'\n  set xrange [70:30000]\n  set yrange [*:*]\n"
+  gp << "  set xlabel 'bodies N'\n  set ylabel 'body-steps/s (solid)'\n  set xrange [70:30000]\n  set yrange [*:*]\n"
         "  plot 'scaling.csv' every ::1 using ($6):(sel('N',6) ? $9 : 1/0) with linespoints lw 2 pt 7 lc rgb '#1b9e77' "
         "title 'body-steps/s, compressed gas (" + n_clump + ", 60 spheres)' noenhanced, \\\n"
         "       'scaling.csv' every ::1 using ($6):(sel('N-anchor',6) ? $9 : 1/0) with linespoints lw 2 pt 9 lc rgb "
@@ -238,7 +248,7 @@ void write_plot(const std::string& dir, const std::string& n_clump, const std::s
         "'#7570b3' title 'sphere-steps/s, compressed gas' axes x1y2\n";
   gp << fmt::format("  set title 'against spheres per clump ({}, dense, mu 0.5, 1 core)' noenhanced\n",
                     ladder_bodies);
-  gp << "  set key below Left reverse maxrows 2\n  set bmargin 9\n  set xlabel 'spheres per clump'\n  set xrange [0.8:300]\n"
+  gp << "  set xlabel 'spheres per clump'\n  set xrange [0.8:300]\n"
         "  plot 'scaling.csv' every ::1 using ($4):(sel('ladder',6) ? $9 : 1/0) with linespoints lw 2 pt 7 lc rgb "
         "'#1b9e77' title 's = 6 body-steps/s', \\\n"
         "       'scaling.csv' every ::1 using ($4):(sel('ladder',3) ? $9 : 1/0) with linespoints lw 2 pt 7 lc rgb "
@@ -278,17 +288,7 @@ std::vector<std::array<int, 3>> parse_tiles(const std::string& text) {
 std::string merged_csv(const std::string& path, const std::string& header, const std::vector<std::string>& fresh,
                        bool ladder_runs) {
   std::vector<std::pair<std::string, std::string>> lines;  // (series, line)
-  auto key = [](const std::string& line) {
-    std::stringstream in(line);
-    std::string series, clump, s, spheres, exposed, bodies;
-    std::getline(in, series, ',');
-    std::getline(in, clump, ',');
-    std::getline(in, s, ',');
-    std::getline(in, spheres, ',');
-    std::getline(in, exposed, ',');
-    std::getline(in, bodies, ',');
-    return std::make_pair(series, bodies.empty() ? 0LL : std::stoll(bodies));
-  };
+  const auto key = series_and_bodies;
   std::ifstream old(path);
   std::string line;
   std::getline(old, line);  // the header
