@@ -265,7 +265,6 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
       return update ? law_block<false, true, Centred, Uniform, Skip>(block, params, dt, same)
                     : law_block<false, false, Centred, Uniform, Skip>(block, params, dt, same);
     };
-    constexpr bool compacted = Compacted;
     const double* const touch_x = scratch.touch_x.data();
     const double* const touch_y = scratch.touch_y.data();
     const double* const touch_z = scratch.touch_z.data();
@@ -325,7 +324,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         const Vec3* const spring = list.spring.data();
         const Vec3* const branches = branch.data();
         const Vec3* const jumps = image_velocity.data();
-        if (compacted) {
+        if (Compacted) {
           _mm512_store_pd(block.branch_x, _mm512_loadu_pd(touch_x + start));
           _mm512_store_pd(block.branch_y, _mm512_loadu_pd(touch_y + start));
           _mm512_store_pd(block.branch_z, _mm512_loadu_pd(touch_z + start));
@@ -345,7 +344,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         Lanes vj = gather([&](int l) { return load(velocity[body_j[l]]); });
         if (sheared) {
           // (The jump is (x, 0, 0): its y and z are added as zeros, as the rows' are.)
-          const Lanes jump = compacted ? Lanes{_mm512_loadu_pd(touch_jump + start), _mm512_setzero_pd(),
+          const Lanes jump = Compacted ? Lanes{_mm512_loadu_pd(touch_jump + start), _mm512_setzero_pd(),
                                                _mm512_setzero_pd(), _mm512_setzero_pd()}
                                        : gather([&](int l) { return load(jumps[pair[l]]); });
           vj.x = _mm512_add_pd(vj.x, jump.x), vj.y = _mm512_add_pd(vj.y, jump.y), vj.z = _mm512_add_pd(vj.z, jump.z);
@@ -440,7 +439,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         const std::int32_t c = touching[k];
         const std::int32_t p = list.pair_of[c];
         const BodyPair& bp = list.body_pairs[p];
-        const Vec3 d = compacted ? Vec3(touch_x[k], touch_y[k], touch_z[k]) : branch[p];
+        const Vec3 d = Compacted ? Vec3(touch_x[k], touch_y[k], touch_z[k]) : branch[p];
         const Vec3 f(block.f_x[l], block.f_y[l], block.f_z[l]);
         bodies.force[bp.i] += f;
         bodies.force[bp.j] -= f;
