@@ -6,12 +6,13 @@
 
 #ifdef __AVX512F__
 #include <immintrin.h>
+// (GCC 12's masked AVX-512 builtins take an undefined vector as their pass-through operand,
+// which -Wmaybe-uninitialized reports at every use: a known false report. The rows' moves use
+// them, and so does the law's inverse_sqrt in every AVX-512 build, the scalar gather's too.)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 #if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(SUPERDEM_SCALAR_GATHER)
 #define SUPERDEM_LANE_ROWS 1
-// (GCC 12's masked AVX-512 builtins take an undefined vector as their pass-through operand,
-// which -Wmaybe-uninitialized reports at every use: a known false report.)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
 namespace superdem::force_pass_parts {
