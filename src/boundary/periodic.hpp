@@ -102,6 +102,14 @@ inline Vec3 minimum_image(const Box& box, const Vec3& d) { return PeriodicImages
 
 inline double y_image_shift(const Box& box, const Vec3& d) { return PeriodicImages(box).y_image_shift(d); }
 
+/// The xy tilt brought within half the box's x length: the same images (a +y image shifted by
+/// tilt + k Lx is the one shifted by tilt, k x images along), so what searches them may take it.
+/// A shear run's tilt grows without bound (tilt_xy_rate); the list's cell search follows the
+/// tilt, and the tilt as it is would widen it until every pair is compared.
+inline double tilt_within_half_box(const Box& box) {
+  return box.tilt_xy - std::nearbyint(box.tilt_xy / box.length.x()) * box.length.x();
+}
+
 /// A body's centre with its periodic wraps undone (image counters times the box, the tilt with
 /// each +y image): what moved since an earlier unwrapped position.
 inline Vec3 unwrapped_position(const Box& box, const Bodies& bodies, std::size_t b) {

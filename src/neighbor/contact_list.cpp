@@ -38,11 +38,11 @@ double ContactList::required_reach(const SystemState& state) const {
 /// stencil visited once, the cell with itself and each neighbour cell of higher index, with
 /// the lattice vector of the neighbour's image added to its centres. The stencil is the 3 x 3
 /// x 3 cells around, except that in the rows across y's periodic boundary the x offsets
-/// follow the image's tilt shift s (in cells, +-tilt / width): -ceil(s) - 1 to -floor(s) + 1,
-/// which holds every centre within one cell of the shifted image and mirrors itself (-s on
-/// the other side), so that the pair of cells is met from both or neither. No minimum image per pair: with at
-/// least 3 cells per axis (and more than 2 x_range + 1 along x) the stencil's cells are
-/// distinct, so a pair within reach is met exactly once, at the image that brings it within
+/// follow the image's tilt shift s (in cells, +-tilt / width, the tilt within half the box):
+/// -ceil(s) - 1 to -floor(s) + 1, which holds every centre within one cell of the shifted image
+/// and mirrors itself (-s on the other side), so that the pair of cells is met from both or
+/// neither. No minimum image per pair: with at least 3 cells per axis (and 4 along x in a
+/// tilted box) the stencil's cells are distinct, so a pair within reach is met exactly once, at the image that brings it within
 /// reach. Centres are first reduced into the box (periodic axes), so that a centre's
 /// cell and its coordinates agree; the reduction changes a centre by a lattice vector, which no
 /// distance modulo the lattice sees.
@@ -53,6 +53,7 @@ void ContactList::bin_pairs(const SystemState& state, const Eigen::Vector3i& cel
   const int n = static_cast<int>(bodies.size());
   const int cell_count = cells.prod();
   const Vec3 inverse(1.0 / box.length.x(), 1.0 / box.length.y(), 1.0 / box.length.z());
+  const double tilt = tilt_within_half_box(box);  // (the same images; the stencil stays 4 cells wide)
   auto index = [&](int x, int y, int z) { return (z * cells.y() + y) * cells.x() + x; };
   bin_cell_.resize(n);
   bin_start_.assign(cell_count + 1, 0);
@@ -62,7 +63,7 @@ void ContactList::bin_pairs(const SystemState& state, const Eigen::Vector3i& cel
     if (box.periodic[1]) {
       const double wraps = std::floor((x.y() - box.lo.y()) * inverse.y());
       x.y() -= wraps * box.length.y();
-      x.x() -= wraps * box.tilt_xy;
+      x.x() -= wraps * tilt;
     }
     for (int a : {0, 2})
       if (box.periodic[a]) x(a) -= std::floor((x(a) - box.lo(a)) * inverse(a)) * box.length(a);
@@ -101,7 +102,7 @@ void ContactList::bin_pairs(const SystemState& state, const Eigen::Vector3i& cel
     const double cut = bin_radius_[ki] + bin_radius_[kj] + skin_;
     return d.squaredNorm() < cut * cut && (bin_owned_[ki] || bin_owned_[kj]);
   };
-  const Vec3 x_image(box.length.x(), 0.0, 0.0), y_image(box.tilt_xy, box.length.y(), 0.0),
+  const Vec3 x_image(box.length.x(), 0.0, 0.0), y_image(tilt, box.length.y(), 0.0),
       z_image(0.0, 0.0, box.length.z());
   // Cell index `c` along `axis` brought into the box (c changes) and the box lengths that took
   // (-1, 0 or 1; the stencil never reaches further); false past a wall.
@@ -131,7 +132,7 @@ void ContactList::bin_pairs(const SystemState& state, const Eigen::Vector3i& cel
             // Only a y wrap shifts the image by the tilt: that row's x offsets follow it. The
             // image of a centre in cell x + dx lies t = wy tilt / (cell width) cells further,
             // and within a cell of cx when dx is within one of -t.
-            const double t = -wy * box.tilt_xy * cells.x() * inverse.x();
+            const double t = -wy * tilt * cells.x() * inverse.x();
             const int dx_lo = wy == 0 ? -1 : static_cast<int>(std::floor(t)) - 1;
             const int dx_hi = wy == 0 ? 1 : static_cast<int>(std::ceil(t)) + 1;
             for (int dx = dx_lo; dx <= dx_hi; ++dx) {
@@ -169,11 +170,15 @@ void ContactList::build_body_pairs(const SystemState& state, const std::vector<c
     const Vec3 d = images.minimum_image(bodies.position[i] - bodies.position[j]);
     if (d.squaredNorm() < cut * cut) body_pairs.push_back({i, j, effective_mass(si.mass(), sj.mass())});
   };
-  // Cells of at least `reach` per side along each axis; the tilt widens the x search.
+  // Cells of at least `reach` per side along each axis. Across y the tilt shifts the x search
+  // (bin_pairs): with the tilt within half the box, a row's x offsets floor(t) - 1 to
+  // ceil(t) + 1, |t| <= cells.x() / 2, are at most 4 distinct cells within one wrap of the box
+  // when there are at least 4 along x.
   Eigen::Vector3i cells;
   for (int a = 0; a < 3; ++a) cells(a) = std::max(1, static_cast<int>(std::floor(box.length(a) / reach)));
-  const int x_range = 1 + static_cast<int>(std::ceil(std::abs(box.tilt_xy) / (box.length.x() / cells.x())));
-  const bool brute_force = n < 64 || cells.minCoeff() < 3 || 2 * x_range + 1 >= cells.x();
+  const bool tilted = tilt_within_half_box(box) != 0.0;
+  const bool brute_force = n < 64 || cells.minCoeff() < 3 || (tilted && cells.x() < 4);
+  binned_ = !brute_force;
   if (brute_force) {
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j) consider(static_cast<int>(i), static_cast<int>(j));

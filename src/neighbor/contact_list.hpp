@@ -145,6 +145,9 @@ class ContactList {
   double required_reach(const SystemState& state) const;
 
   std::int64_t builds() const { return builds_; }
+  /// Whether the last build found its body pairs by cells (false: it compared every pair, for
+  /// few bodies or fewer than 3 cells along an axis, or 4 along x in a tilted box).
+  bool last_build_binned() const { return binned_; }
 
   // The list itself (read and written by the force pass).
   std::vector<BodyPair> body_pairs;
@@ -178,6 +181,7 @@ class ContactList {
   std::vector<Quat> built_orientation_;
   Vec3 built_length_ = Vec3::Zero();
   double built_tilt_ = 0.0;
+  bool binned_ = false;
   // Centred spheres' two largest moves since the build (first + second), bounded between
   // measurements: a cache of needs_rebuild, which measures when the bound is not enough.
   mutable MoveBound moves_{2.0};
