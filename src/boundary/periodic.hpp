@@ -121,6 +121,19 @@ inline Vec3 unwrapped_position(const Box& box, const Bodies& bodies, std::size_t
   return x;
 }
 
+/// The box with the xy tilt a list was built at, for the rebuild test's unwrapped positions.
+/// A pair's separation (i to an image of j) changes by the two bodies' moves unwrapped at a
+/// fixed tilt, plus k (tilt - built_tilt) along x with |k| <= 1 for a pair within reach (the
+/// pair's y wraps): so the test adds |tilt - built_tilt| once. Unwrapped at the current tilt,
+/// each body's move would carry image.y (tilt - built_tilt) instead, which a pair's images
+/// cancel only in part: the bound was then loose where image.y is nonzero, and could fall short
+/// where two neighbours' image.y differ by 2 or more.
+inline Box box_at_built_tilt(const Box& box, double built_tilt) {
+  Box b = box;
+  b.tilt_xy = built_tilt;
+  return b;
+}
+
 /// Wraps body centres back into the box; updates the image counters. With a tilt, a body that
 /// crosses y also gets the velocity jump of its new image (Lees-Edwards). Every body, or the
 /// first `count` slots (the parallel engine's owned bodies).

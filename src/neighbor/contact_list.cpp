@@ -475,11 +475,12 @@ bool ContactList::needs_rebuild(const SystemState& state) const {
   if (built_unwrapped_.size() != bodies.size()) return true;
   const double box_change = (state.box.length - built_length_).cwiseAbs().maxCoeff() +
                             std::abs(state.box.tilt_xy - built_tilt_);
+  const Box at_build = box_at_built_tilt(state.box, built_tilt_);
   if (all_orientation_free(state.shapes)) {
     // (Measured only when the bound since the last measurement could reach the skin; in a box
     // that changed, every step.)
     const double moves = moves_.bound_or_measure(box_change == 0.0, skin_, [&] {
-      const auto [first, second] = largest_two_centre_moves(state.box, bodies, built_unwrapped_, bodies.size());
+      const auto [first, second] = largest_two_centre_moves(at_build, bodies, built_unwrapped_, bodies.size());
       return first + second;
     });
     return moves + box_change > skin_;
@@ -489,7 +490,7 @@ bool ContactList::needs_rebuild(const SystemState& state) const {
   double first = 0.0, second = 0.0;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const Shape& shape = state.shapes[bodies.shape[b]];
-    const double squared = (unwrapped_position(state.box, bodies, b) - built_unwrapped_[b]).squaredNorm();
+    const double squared = (unwrapped_position(at_build, bodies, b) - built_unwrapped_[b]).squaredNorm();
     if (shape.orientation_free && squared <= second * second) continue;  // (most spheres: no root)
     const double moved = move_bound(shape, std::sqrt(squared), bodies.orientation[b], built_orientation_[b]);
     if (moved > first) {

@@ -10,7 +10,8 @@
 /// Guarantee: between rebuilds, every sphere pair that touches is in the list, as long as
 /// needs_rebuild() is honoured: it fires when the two largest displacement bounds of different
 /// bodies since the build, plus the change of the box lengths and tilt, exceed the skin. A
-/// body's bound is its centre's displacement plus, unless it is a centred sphere, its turn's
+/// body's bound is its centre's displacement (unwrapped at the tilt of the build:
+/// box_at_built_tilt) plus, unless it is a centred sphere, its turn's
 /// sweep at its bounding radius R. The culls test another body's sphere (radius r) in this
 /// body's frame, which the turn moves under it by up to (R + r) / R of that sweep where it
 /// would touch: their box margin is the skin times 1 + r / R (until 2026-12-21 it was the skin,

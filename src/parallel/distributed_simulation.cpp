@@ -348,16 +348,17 @@ double DistributedSimulation::largest_displacement(double box_change) {
   // largest (one number per rank travels with the refresh), where the serial list takes the two
   // largest: more rebuilds, the same forces.
   const Bodies& bodies = state_.bodies;
+  const Box at_build = box_at_built_tilt(state_.box, built_tilt_);
   if (all_orientation_free(state_.shapes)) {
     // A bound below half the skin cannot make the vote rebuild, nor can it keep another rank's
     // larger measured move from doing so: the vote decides as if every rank had measured.
     return moves_.bound_or_measure(box_change == 0.0, 0.5 * settings_.skin, [&] {
-      return largest_two_centre_moves(state_.box, bodies, built_unwrapped_, owned_).first;
+      return largest_two_centre_moves(at_build, bodies, built_unwrapped_, owned_).first;
     });
   }
   double largest = 0.0;
   for (std::size_t b = 0; b < owned_; ++b) {
-    const double centre_move = (unwrapped_position(state_.box, bodies, b) - built_unwrapped_[b]).norm();
+    const double centre_move = (unwrapped_position(at_build, bodies, b) - built_unwrapped_[b]).norm();
     largest = std::max(largest, move_bound(state_.shapes[bodies.shape[b]], centre_move, bodies.orientation[b],
                                            built_orientation_[b]));
   }

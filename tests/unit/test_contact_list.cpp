@@ -178,6 +178,32 @@ TEST(ContactList, CellBinningHoldsForTiltsOfManyBoxLengths) {
   }
 }
 
+TEST(ContactList, ATiltedBoxsRebuildTestTakesTheMovesAtTheTiltOfTheBuild) {
+  // Two spheres of radius 1, 2.35 apart along x at the build: beyond reach (2 + skin 0.3).
+  // Body 0's image.y is 2 (it crossed y twice). Then the tilt changes by -0.2 and body 0 moves
+  // 0.4 along x: they touch. Unwrapped at the current tilt, body 0 moved 0.4 + 2 (-0.2) = 0,
+  // and a test on those moves (0 + 0 + |tilt change| 0.2 < 0.3) would keep a list without the
+  // touching pair; at the tilt of the build it moved 0.4.
+  SystemState s;
+  s.shapes = {scenes::anchor_clump("superball_s2")};
+  s.box.length = Vec3(20.0, 20.0, 20.0);
+  s.box.tilt_xy_rate = -1.0;
+  s.bodies.add(1, 0, Vec3(8.0, 10.0, 10.0), Quat::Identity(), Vec3::Zero(), Vec3::Zero());
+  s.bodies.add(2, 0, Vec3(10.35, 10.0, 10.0), Quat::Identity(), Vec3::Zero(), Vec3::Zero());
+  s.bodies.image[0] = Eigen::Vector3i(0, 2, 0);
+  SphereFrames f;
+  f.layout(s);
+  f.update(s);
+  ContactList list(0.3);
+  list.build(s, f, -1);
+  ASSERT_TRUE(listed(s, f, list, false).empty());
+  s.box.tilt_xy -= 0.2;
+  s.bodies.position[0].x() += 0.4;
+  f.update(s);
+  ASSERT_EQ(brute_force(s, 0.0).size(), 1u);
+  EXPECT_TRUE(list.needs_rebuild(s));
+}
+
 TEST(ContactList, CellBinningTakesCentresOutsideTheBox) {
   // Centres a few box lengths away (not yet wrapped): the same pairs as when wrapped.
   SystemState s = random_packing(400, 24.0, 23);
