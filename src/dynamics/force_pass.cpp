@@ -216,20 +216,33 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   const std::vector<char>* owned = options.owned;
   Bodies& bodies = state.bodies;
   const Box& box = state.box;
-  // (Flat arrays of doubles: whole-vector stores; or, when few bodies were forced, those.)
   ForcedBodies* forced = options.forced;
-  if (forced && !forced->all) {
-    for (const std::int32_t b : forced->slots) bodies.force[b].setZero(), bodies.torque[b].setZero();
-  } else {
-    std::fill_n(bodies.force.data()->data(), 3 * bodies.size(), 0.0);
-    std::fill_n(bodies.torque.data()->data(), 3 * bodies.size(), 0.0);
-  }
   ContactTotals totals;
   totals.wall_force.assign(state.walls.size(), Vec3::Zero());
   const bool contact_point = params.lever_arm == LeverArm::contact_point;
 
   // Pass 1: which candidates touch, and the body pairs' branch vectors (find_touching).
   const std::size_t n_hit = find_touching(state, frames, list, evaluation, scratch);
+  // Uniform spheres (centred, one shape): one radius and one m_eff, computed as the list does.
+  const bool uniform = uniform_spheres(state, frames);
+  // Pass 2 sums a step's forces on one sphere per body in rows of four doubles, when there are
+  // about as many contacts as bodies or more (RowSums: the rows' zeros and their copy into the
+  // bodies cost about 0.3 ns a body, and save about 0.7 ns a contact); else in the bodies.
+#ifdef SUPERDEM_LANE_ROWS
+  const bool row_sums = uniform && scratch.compacted && !observe && !options.records &&
+                        n_hit >= bodies.size();
+#else
+  constexpr bool row_sums = false;
+#endif
+  // (Flat arrays of doubles: whole-vector stores; or, when few bodies were forced, those.)
+  if (row_sums) {
+    // (every body's force and torque is written after the pairs)
+  } else if (forced && !forced->all) {
+    for (const std::int32_t b : forced->slots) bodies.force[b].setZero(), bodies.torque[b].setZero();
+  } else {
+    std::fill_n(bodies.force.data()->data(), 3 * bodies.size(), 0.0);
+    std::fill_n(bodies.torque.data()->data(), 3 * bodies.size(), 0.0);
+  }
   std::vector<Vec3>& branch = scratch.branch;
   const std::vector<Vec3>& image_velocity = scratch.image_velocity;
   const std::vector<std::int32_t>& touching = scratch.touching;
@@ -237,9 +250,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   const bool sheared = box.tilt_xy_rate != 0.0;
   const SphereOffset* offset = frames.offset.data();
   // Pass 2 for spheres anywhere in their bodies, or all at their centres (Centred: the offsets
-  // are zeros and only the radii are read; law_block).
-  // Uniform spheres (centred, one shape): one radius and one m_eff, computed as the list does.
-  const bool uniform = uniform_spheres(state, frames);
+  // are zeros and only the radii are read; law_block), or Uniform (above).
   const SameSpheres same = uniform ? same_spheres(state) : SameSpheres{};
   // Whether the law may leave the Coulomb cap (its square root and division) out of the blocks
   // where no lane slides (law_block's SkipCap): only when at most an eighth of the blocks slid
@@ -249,7 +260,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   // Both ways give the same bits, so the choice, which is not checkpointed, changes no result.
   const bool skip_cap = 8 * scratch.sliding_blocks <= scratch.blocks;
   // Compacted: one sphere per body, the scan's touch_* arrays (find_touching; only when Uniform).
-  const auto passes = [&]<bool Centred, bool Uniform, bool SkipCap, bool Compacted>() {
+  const auto passes = [&]<bool Centred, bool Uniform, bool SkipCap, bool Compacted, bool RowSums = false>() {
     // Pass 2: the contact law on the touching pairs, in list order, `lanes` at a time: gathered
     // into a LawBlock, evaluated lane-wise (law_block: the same arithmetic for every lane, so a
     // contact's force does not depend on its place in the list), then added to the bodies in list
@@ -273,6 +284,20 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     const std::int32_t* const touch_i = scratch.touch_i.data();
     const std::int32_t* const touch_j = scratch.touch_j.data();
     const std::int32_t* const touch_keep = scratch.touch_keep.data();
+#endif
+#ifdef SUPERDEM_LANE_ROWS
+    // RowSums: the sums in rows of four (ForceScratch::row_sums), forces then torques, copied
+    // into the bodies after the pairs.
+    double* sums = nullptr;
+    const std::size_t n_bodies = bodies.size();
+    if (RowSums) {
+      scratch.row_sums.resize(8 * n_bodies + 8);
+      sums = scratch.row_sums.data();
+      sums += (64 - reinterpret_cast<std::uintptr_t>(sums) % 64) % 64 / sizeof(double);
+      std::fill_n(sums, 8 * n_bodies, 0.0);
+    }
+    double* const force_rows = sums;
+    double* const torque_rows = sums ? sums + 4 * n_bodies : nullptr;
 #endif
     for (std::size_t start = 0; start < n_hit; start += lanes) {
       const int used = static_cast<int>(std::min<std::size_t>(lanes, n_hit - start));
@@ -410,6 +435,31 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         Vec3* const force = bodies.force.data();
         Vec3* const torque = bodies.torque.data();
         Vec3* const spring = list.spring.data();
+        if (RowSums) {
+          const auto row = [](double* rows, std::int32_t b) { return rows + 4 * static_cast<std::ptrdiff_t>(b); };
+          __m256d force_i = _mm256_load_pd(row(force_rows, body_i[0])), torque_i = _mm256_load_pd(row(torque_rows, body_i[0]));
+          for (int l = 0; l < used; ++l) {
+            if (l > 0 && body_i[l] != body_i[l - 1]) {
+              _mm256_store_pd(row(force_rows, body_i[l - 1]), force_i);
+              _mm256_store_pd(row(torque_rows, body_i[l - 1]), torque_i);
+              force_i = _mm256_load_pd(row(force_rows, body_i[l])), torque_i = _mm256_load_pd(row(torque_rows, body_i[l]));
+            }
+            force_i = _mm256_add_pd(force_i, f[l]);
+            double* const fj = row(force_rows, body_j[l]);
+            _mm256_store_pd(fj, _mm256_sub_pd(_mm256_load_pd(fj), f[l]));
+            torque_i = _mm256_add_pd(torque_i, ti[l]);
+            double* const tjr = row(torque_rows, body_j[l]);
+            if (mirrored) {
+              _mm256_store_pd(tjr, _mm256_add_pd(_mm256_load_pd(tjr), ti[l]));
+            } else {
+              _mm256_store_pd(tjr, _mm256_sub_pd(_mm256_load_pd(tjr), tj[l]));
+            }
+            store(spring[cand[l]], xi[l]);
+          }
+          _mm256_store_pd(row(force_rows, body_i[used - 1]), force_i);
+          _mm256_store_pd(row(torque_rows, body_i[used - 1]), torque_i);
+          continue;
+        }
         // Body i's sums stay in registers while consecutive lanes share it (the list is in key
         // order, so they often do): a masked store is not forwarded to the next load of the
         // same place, and would stall it. Its lanes are the only ones that touch body i, so
@@ -464,14 +514,26 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         last_pair = p;
       }
     }
+#ifdef SUPERDEM_LANE_ROWS
+    if (RowSums) {
+      // (The sums start at +0 and are never -0: the same bits as added to zeroed bodies.)
+      lane_rows::rows_to_vec3(force_rows, bodies.force.data()->data(), n_bodies);
+      lane_rows::rows_to_vec3(torque_rows, bodies.torque.data()->data(), n_bodies);
+    }
+#endif
     if (SkipCap || scratch.blocks == 0 || ++scratch.passes_since_try >= 256) {
       scratch.blocks = (n_hit + lanes - 1) / lanes, scratch.sliding_blocks = SkipCap ? sliding_blocks : 0;
       scratch.passes_since_try = 0;
     }
   };
   if (uniform && scratch.compacted) {
-    skip_cap ? passes.template operator()<true, true, true, true>()
-             : passes.template operator()<true, true, false, true>();
+    if (row_sums) {
+      skip_cap ? passes.template operator()<true, true, true, true, true>()
+               : passes.template operator()<true, true, false, true, true>();
+    } else {
+      skip_cap ? passes.template operator()<true, true, true, true>()
+               : passes.template operator()<true, true, false, true>();
+    }
   } else if (uniform) {
     skip_cap ? passes.template operator()<true, true, true, false>()
              : passes.template operator()<true, true, false, false>();

@@ -68,6 +68,10 @@ struct ForceScratch {
   bool compacted = false;
   std::vector<double> touch_x, touch_y, touch_z, touch_jump;
   std::vector<std::int32_t> touch_i, touch_j, touch_keep;
+  /// The step's force and torque sums of one sphere per body (compacted), four doubles a body
+  /// from a 64-byte boundary (rows_at): whole-row loads and stores, which the next load of the
+  /// same row takes from the store (a masked store of three doubles it waits for).
+  std::vector<double> row_sums;
   LawBlock block;                       ///< the contact law's lanes
   /// For the force pass's choice of law (compute_forces): the blocks of the last pass that
   /// tried leaving the cap out and how many of them slid (reset to none slid, so that the next

@@ -137,7 +137,7 @@ std::size_t touching_spheres(const SystemState& state, ContactList& list, const 
 }  // namespace
 
 std::size_t find_touching(const SystemState& state, const SphereFrames& frames, ContactList& list,
-                          std::int64_t evaluation, ForceScratch& scratch) {
+                          [[maybe_unused]] std::int64_t evaluation, ForceScratch& scratch) {
   const Bodies& bodies = state.bodies;
   const Box& box = state.box;
   // Per body pair: the minimum-image branch vector and the image's velocity jump (shear).
