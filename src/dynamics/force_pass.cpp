@@ -225,12 +225,11 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   const std::size_t n_hit = find_touching(state, frames, list, evaluation, scratch);
   // Uniform spheres (centred, one shape): one radius and one m_eff, computed as the list does.
   const bool uniform = uniform_spheres(state, frames);
-  // Pass 2 sums a step's forces on one sphere per body in rows of four doubles, when there are
-  // about as many contacts as bodies or more (RowSums: the rows' zeros and their copy into the
-  // bodies cost about 0.3 ns a body, and save about 0.7 ns a contact); else in the bodies.
+  // A step's pass 2 sums the forces and torques in rows of four doubles when there are about as
+  // many contacts as bodies or more (RowSums: the rows' zeros and their copy into the bodies
+  // cost about 0.4 ns a body, and save about 0.7 ns a contact); else in the bodies' own rows.
 #ifdef SUPERDEM_LANE_ROWS
-  const bool row_sums = uniform && scratch.compacted && !observe && !options.records &&
-                        n_hit >= bodies.size();
+  const bool row_sums = !observe && !options.records && n_hit >= bodies.size();
 #else
   constexpr bool row_sums = false;
 #endif
@@ -526,23 +525,23 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
       scratch.passes_since_try = 0;
     }
   };
-  if (uniform && scratch.compacted) {
+  const auto with_sums = [&]<bool Centred, bool Uniform, bool Compacted>() {
     if (row_sums) {
-      skip_cap ? passes.template operator()<true, true, true, true, true>()
-               : passes.template operator()<true, true, false, true, true>();
+      skip_cap ? passes.template operator()<Centred, Uniform, true, Compacted, true>()
+               : passes.template operator()<Centred, Uniform, false, Compacted, true>();
     } else {
-      skip_cap ? passes.template operator()<true, true, true, true>()
-               : passes.template operator()<true, true, false, true>();
+      skip_cap ? passes.template operator()<Centred, Uniform, true, Compacted>()
+               : passes.template operator()<Centred, Uniform, false, Compacted>();
     }
+  };
+  if (uniform && scratch.compacted) {
+    with_sums.template operator()<true, true, true>();
   } else if (uniform) {
-    skip_cap ? passes.template operator()<true, true, true, false>()
-             : passes.template operator()<true, true, false, false>();
+    with_sums.template operator()<true, true, false>();
   } else if (frames.all_centred) {
-    skip_cap ? passes.template operator()<true, false, true, false>()
-             : passes.template operator()<true, false, false, false>();
+    with_sums.template operator()<true, false, false>();
   } else {
-    skip_cap ? passes.template operator()<false, false, true, false>()
-             : passes.template operator()<false, false, false, false>();
+    with_sums.template operator()<false, false, false>();
   }
   const std::size_t n_touching = n_hit;
   std::vector<std::int32_t> wall_bodies;  // (bodies with a wall contact, for `forced`)
