@@ -154,8 +154,12 @@ class DistributedSimulation : public Engine {
 
   // Message tags (exchange() also uses tag + 1 for sizes).
   static constexpr int tag_ghosts = 10, tag_refresh = 20, tag_migration = 30, tag_listed = 40;
-  /// Doubles per ghost refresh: position (3), orientation (4), velocity (3), angular momentum (3).
-  static constexpr std::size_t refresh_doubles = 13;
+  /// Doubles per ghost refresh: position (3), orientation (4), velocity (3), angular momentum (3);
+  /// without the orientation where every shape is orientation-free (centred spheres), whose
+  /// orientations never change (drift leaves them), so that a ghost keeps the one it was sent at
+  /// the last rebuild: 4 of the 13 doubles, which a 2-rank dense sphere step spent about 2% of
+  /// its time packing, unpacking and sending.
+  static constexpr std::size_t refresh_doubles = 13, refresh_doubles_turn_free = 9;
 
   MPI_Comm comm_;
   SimulationSettings settings_;

@@ -77,14 +77,25 @@ void DistributedSimulation::pack_refresh(const SlotLists& send, const SlotLists&
   // dilute step, measured with perf).
   const Bodies& bodies = state_.bodies;
   const std::size_t n = neighbours_.size();
+  const bool turn_free = all_orientation_free(state_.shapes);
+  const std::size_t width = turn_free ? refresh_doubles_turn_free : refresh_doubles;
   out.resize(n);
   in.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    out[k].resize((1 + send[k].size() * refresh_doubles) * sizeof(double));
+    out[k].resize((1 + send[k].size() * width) * sizeof(double));
     char* at = out[k].data();
     std::memcpy(at, &vote, sizeof(double));  // this rank's rebuild vote leads every message
     at += sizeof(double);
     for (int b : send[k]) {
+      if (turn_free) {
+        const std::array<double, refresh_doubles_turn_free> v = {
+            bodies.position[b].x(), bodies.position[b].y(),         bodies.position[b].z(),
+            bodies.velocity[b].x(), bodies.velocity[b].y(),         bodies.velocity[b].z(),
+            bodies.angular_momentum[b].x(), bodies.angular_momentum[b].y(), bodies.angular_momentum[b].z()};
+        std::memcpy(at, v.data(), sizeof(v));
+        at += sizeof(v);
+        continue;
+      }
       const std::array<double, refresh_doubles> v = {
           bodies.position[b].x(),         bodies.position[b].y(),         bodies.position[b].z(),
           bodies.orientation[b].w(),      bodies.orientation[b].x(),      bodies.orientation[b].y(),
@@ -94,7 +105,7 @@ void DistributedSimulation::pack_refresh(const SlotLists& send, const SlotLists&
       std::memcpy(at, v.data(), sizeof(v));
       at += sizeof(v);
     }
-    in[k].resize((1 + receive[k].size() * refresh_doubles) * sizeof(double));
+    in[k].resize((1 + receive[k].size() * width) * sizeof(double));
   }
 }
 
@@ -107,6 +118,17 @@ double DistributedSimulation::unpack_refresh(const SlotLists& receive, const std
     std::memcpy(&vote, at, sizeof(double));
     largest_vote = std::max(largest_vote, vote);
     at += sizeof(double);
+    if (all_orientation_free(state_.shapes)) {
+      for (const int b : receive[k]) {
+        std::array<double, refresh_doubles_turn_free> v;
+        std::memcpy(v.data(), at, sizeof(v));
+        at += sizeof(v);
+        target.position[b] = Vec3(v[0], v[1], v[2]);
+        target.velocity[b] = Vec3(v[3], v[4], v[5]);
+        target.angular_momentum[b] = Vec3(v[6], v[7], v[8]);
+      }
+      continue;
+    }
     for (const int b : receive[k]) {
       std::array<double, refresh_doubles> v;
       std::memcpy(v.data(), at, sizeof(v));
