@@ -133,49 +133,44 @@ TEST(ContactList, StaysCompleteUntilItAsksForARebuild) {
   EXPECT_LT(checked, 200);  // it did ask for a rebuild eventually
 }
 
+namespace {
+
+/// The 400 s = 3 clumps of random_packing in a box of 24 with an xy tilt: the list built by the
+/// cell path (it must take it) is the brute-force set, and more than 20 of its pairs meet through
+/// the tilted boundary (for the test to mean something).
+void expect_binned_pairs_match_brute_force(double tilt) {
+  SystemState s = random_packing(400, 24.0, 17);
+  s.box.tilt_xy = tilt;
+  wrap_into_box(s.box, s.bodies);
+  SphereFrames f;
+  f.layout(s);
+  f.update(s);
+  ContactList list(0.1);
+  list.build(s, f, -1);
+  EXPECT_TRUE(list.last_build_binned()) << "tilt " << tilt;
+  const PairSet expected = brute_force(s, 0.1);
+  EXPECT_EQ(listed(s, f, list, false), expected) << "tilt " << tilt;
+  int across = 0;
+  for (const auto& [i, j, a, c] : expected)
+    if (std::abs(s.bodies.position[i].y() - s.bodies.position[j].y()) > 12.0) ++across;
+  EXPECT_GT(across, 20) << "tilt " << tilt;
+}
+
+}  // namespace
+
 TEST(ContactList, CellBinningMatchesBruteForceInATiltedBox) {
   // The cell path's stencil follows the tilt across y (x offsets floor(t) - 1 to ceil(t) + 1):
   // tilts of either sign, below and above one cell (s = 3 clumps, reach 2 x 1.199 + 0.1: 9
   // cells of 2.67).
-  for (double tilt : {0.7, -2.9, 4.1, -5.2}) {
-    SystemState s = random_packing(400, 24.0, 17);
-    s.box.tilt_xy = tilt;
-    wrap_into_box(s.box, s.bodies);
-    SphereFrames f;
-    f.layout(s);
-    f.update(s);
-    ContactList list(0.1);
-    list.build(s, f, -1);
-    const PairSet expected = brute_force(s, 0.1);
-    EXPECT_EQ(listed(s, f, list, false), expected) << "tilt " << tilt;
-    int across = 0;  // pairs met through the tilted boundary, for the test to mean something
-    for (const auto& [i, j, a, c] : expected)
-      if (std::abs(s.bodies.position[i].y() - s.bodies.position[j].y()) > 12.0) ++across;
-    EXPECT_GT(across, 20) << "tilt " << tilt;
-  }
+  for (double tilt : {0.7, -2.9, 4.1, -5.2}) expect_binned_pairs_match_brute_force(tilt);
 }
 
 TEST(ContactList, CellBinningHoldsForTiltsOfManyBoxLengths) {
   // A shear run's tilt grows without bound; the images depend on it modulo the box's x length,
   // so the cell path must hold (and be taken) at any tilt: the same pairs as brute force, at
   // tilts of several box lengths (24) and at half of one, where the stencil shifts the most.
-  for (double tilt : {3 * 24.0 + 0.7, -5 * 24.0 - 2.9, 12.0, -12.0, 2 * 24.0 + 8.7, 7 * 24.0 - 11.9}) {
-    SystemState s = random_packing(400, 24.0, 17);
-    s.box.tilt_xy = tilt;
-    wrap_into_box(s.box, s.bodies);
-    SphereFrames f;
-    f.layout(s);
-    f.update(s);
-    ContactList list(0.1);
-    list.build(s, f, -1);
-    EXPECT_TRUE(list.last_build_binned()) << "tilt " << tilt;
-    const PairSet expected = brute_force(s, 0.1);
-    EXPECT_EQ(listed(s, f, list, false), expected) << "tilt " << tilt;
-    int across = 0;
-    for (const auto& [i, j, a, c] : expected)
-      if (std::abs(s.bodies.position[i].y() - s.bodies.position[j].y()) > 12.0) ++across;
-    EXPECT_GT(across, 20) << "tilt " << tilt;
-  }
+  for (double tilt : {3 * 24.0 + 0.7, -5 * 24.0 - 2.9, 12.0, -12.0, 2 * 24.0 + 8.7, 7 * 24.0 - 11.9})
+    expect_binned_pairs_match_brute_force(tilt);
 }
 
 TEST(ContactList, ATiltedBoxsRebuildTestTakesTheMovesAtTheTiltOfTheBuild) {
