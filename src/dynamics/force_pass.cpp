@@ -233,12 +233,11 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
 #else
   constexpr bool row_sums = false;
 #endif
-  // (Flat arrays of doubles: whole-vector stores; or, when few bodies were forced, those.)
-  if (row_sums) {
-    // (every body's force and torque is written after the pairs)
-  } else if (forced && !forced->all) {
+  // The bodies' sums start at zero (flat arrays of doubles: whole-vector stores; or, when few
+  // bodies were forced, those), unless the row sums will write every body after the pairs.
+  if (!row_sums && forced && !forced->all) {
     for (const std::int32_t b : forced->slots) bodies.force[b].setZero(), bodies.torque[b].setZero();
-  } else {
+  } else if (!row_sums) {
     std::fill_n(bodies.force.data()->data(), 3 * bodies.size(), 0.0);
     std::fill_n(bodies.torque.data()->data(), 3 * bodies.size(), 0.0);
   }

@@ -68,9 +68,10 @@ struct ForceScratch {
   bool compacted = false;
   std::vector<double> touch_x, touch_y, touch_z, touch_jump;
   std::vector<std::int32_t> touch_i, touch_j, touch_keep;
-  /// The step's force and torque sums of one sphere per body (compacted), four doubles a body
-  /// from a 64-byte boundary (rows_at): whole-row loads and stores, which the next load of the
-  /// same row takes from the store (a masked store of three doubles it waits for).
+  /// A step's force and torque sums when there are as many contacts as bodies or more
+  /// (compute_forces' RowSums): four doubles a body from a 64-byte boundary, forces then
+  /// torques; whole-row loads and stores, which the next load of the same row takes from the
+  /// store (a masked store of three doubles it waits for).
   std::vector<double> row_sums;
   LawBlock block;                       ///< the contact law's lanes
   /// For the force pass's choice of law (compute_forces): the blocks of the last pass that
