@@ -1,7 +1,6 @@
 // The ghosts of DistributedSimulation: choosing them at rebuilds, agreeing which of them the
 // lists use, and refreshing those every step (distributed_simulation.hpp, docs/parallel.md).
 #include <algorithm>
-#include <array>
 #include <cstring>
 
 #include "parallel/distributed_simulation.hpp"
@@ -86,24 +85,19 @@ void DistributedSimulation::pack_refresh(const SlotLists& send, const SlotLists&
     char* at = out[k].data();
     std::memcpy(at, &vote, sizeof(double));  // this rank's rebuild vote leads every message
     at += sizeof(double);
+    const auto put = [&at](const double* from, std::size_t count) {
+      std::memcpy(at, from, count * sizeof(double));
+      at += count * sizeof(double);
+    };
     for (int b : send[k]) {
-      if (turn_free) {
-        const std::array<double, refresh_doubles_turn_free> v = {
-            bodies.position[b].x(), bodies.position[b].y(),         bodies.position[b].z(),
-            bodies.velocity[b].x(), bodies.velocity[b].y(),         bodies.velocity[b].z(),
-            bodies.angular_momentum[b].x(), bodies.angular_momentum[b].y(), bodies.angular_momentum[b].z()};
-        std::memcpy(at, v.data(), sizeof(v));
-        at += sizeof(v);
-        continue;
+      put(bodies.position[b].data(), 3);
+      if (!turn_free) {
+        const Quat& q = bodies.orientation[b];
+        const double wxyz[4] = {q.w(), q.x(), q.y(), q.z()};
+        put(wxyz, 4);
       }
-      const std::array<double, refresh_doubles> v = {
-          bodies.position[b].x(),         bodies.position[b].y(),         bodies.position[b].z(),
-          bodies.orientation[b].w(),      bodies.orientation[b].x(),      bodies.orientation[b].y(),
-          bodies.orientation[b].z(),      bodies.velocity[b].x(),         bodies.velocity[b].y(),
-          bodies.velocity[b].z(),         bodies.angular_momentum[b].x(), bodies.angular_momentum[b].y(),
-          bodies.angular_momentum[b].z()};
-      std::memcpy(at, v.data(), sizeof(v));
-      at += sizeof(v);
+      put(bodies.velocity[b].data(), 3);
+      put(bodies.angular_momentum[b].data(), 3);
     }
     in[k].resize((1 + receive[k].size() * width) * sizeof(double));
   }
@@ -111,6 +105,7 @@ void DistributedSimulation::pack_refresh(const SlotLists& send, const SlotLists&
 
 double DistributedSimulation::unpack_refresh(const SlotLists& receive, const std::vector<Buffer>& in,
                                              Bodies& target) const {
+  const bool turn_free = all_orientation_free(state_.shapes);  // (pack_refresh's layout)
   double largest_vote = 0.0;
   for (std::size_t k = 0; k < neighbours_.size(); ++k) {
     const char* at = in[k].data();
@@ -118,25 +113,19 @@ double DistributedSimulation::unpack_refresh(const SlotLists& receive, const std
     std::memcpy(&vote, at, sizeof(double));
     largest_vote = std::max(largest_vote, vote);
     at += sizeof(double);
-    if (all_orientation_free(state_.shapes)) {
-      for (const int b : receive[k]) {
-        std::array<double, refresh_doubles_turn_free> v;
-        std::memcpy(v.data(), at, sizeof(v));
-        at += sizeof(v);
-        target.position[b] = Vec3(v[0], v[1], v[2]);
-        target.velocity[b] = Vec3(v[3], v[4], v[5]);
-        target.angular_momentum[b] = Vec3(v[6], v[7], v[8]);
-      }
-      continue;
-    }
+    const auto take = [&at](double* to, std::size_t count) {
+      std::memcpy(to, at, count * sizeof(double));
+      at += count * sizeof(double);
+    };
     for (const int b : receive[k]) {
-      std::array<double, refresh_doubles> v;
-      std::memcpy(v.data(), at, sizeof(v));
-      at += sizeof(v);
-      target.position[b] = Vec3(v[0], v[1], v[2]);
-      target.orientation[b] = Quat(v[3], v[4], v[5], v[6]);
-      target.velocity[b] = Vec3(v[7], v[8], v[9]);
-      target.angular_momentum[b] = Vec3(v[10], v[11], v[12]);
+      take(target.position[b].data(), 3);
+      if (!turn_free) {
+        double wxyz[4];
+        take(wxyz, 4);
+        target.orientation[b] = Quat(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
+      }
+      take(target.velocity[b].data(), 3);
+      take(target.angular_momentum[b].data(), 3);
     }
   }
   return largest_vote;
