@@ -53,6 +53,11 @@ target_include_directories(superdem_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(superdem_lib PUBLIC -Wall -Wextra ${SUPERDEM_OPT_FLAGS})
 target_compile_definitions(superdem_lib PUBLIC
   SUPERDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The force pass rounds as written: no multiply and add fused by the compiler (its fused
+# multiply-adds are the ones written as such), so that every path and lane position gives a
+# contact the same bits, whatever the compiler's choice of which product to fuse
+# (dynamics/force_pass.cpp, law_blocks).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/dynamics/force_pass.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(superdem_lib SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(superdem_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                       CLI11::CLI11 fmt::fmt Threads::Threads ${HDF5_C_LIBRARIES} MPI::MPI_C)

@@ -32,7 +32,19 @@ struct PairGeometry {
   return normal_force * g.normal + t.force;
 }
 
-/// The lanes' values that the two halves of law_block share (locals: with the lanes' loops
+/// a b + c: one fused multiply-add where the CPU has them, else a product and a sum. The law
+/// writes each of its fused operations so (the file is compiled with -ffp-contract=off, which
+/// keeps the compiler from fusing others): then its rounding is the same on every path and in
+/// every lane of a group, which the compiler's own choice of which product to fuse was not.
+[[gnu::always_inline]] inline double fused(double a, double b, double c) {
+#ifdef __FMA__
+  return std::fma(a, b, c);
+#else
+  return a * b + c;
+#endif
+}
+
+/// The lanes' values that the two halves of law_blocks share (locals: with the lanes' loops
 /// unrolled into whole vectors, they stay in registers).
 struct alignas(64) LawStage {
   alignas(64) double nx[lanes], ny[lanes], nz[lanes], overlap[lanes];
@@ -59,7 +71,7 @@ struct alignas(64) LawStage {
 }
 #endif
 
-/// law_block's second half on lane l: the Coulomb cap (MaySlide), then the outputs. Without
+/// law_blocks' second half on lane l: the Coulomb cap (MaySlide), then the outputs. Without
 /// MaySlide the cap's square root and division are left out, which is exact where the lane does
 /// not slide: its scale would be 1 (x * 1.0 is x) and its spring would stay.
 template <bool MaySlide>
@@ -69,7 +81,7 @@ template <bool MaySlide>
   if constexpr (MaySlide) {
     const double dmx = g.dmx[l], dmy = g.dmy[l], dmz = g.dmz[l];
     const double s0x = g.s0x[l], s0y = g.s0y[l], s0z = g.s0z[l];
-    const bool spring_nonzero = s0x * s0x + s0y * s0y + s0z * s0z != 0.0;
+    const bool spring_nonzero = fused(s0z, s0z, fused(s0y, s0y, s0x * s0x)) != 0.0;
     const double force_squared = g.force_squared[l], cap = g.cap[l];
     const bool sliding = force_squared > cap * cap;
     // On the sliding lanes force_squared > 0, so the ratio is finite there; elsewhere it is
@@ -77,18 +89,21 @@ template <bool MaySlide>
     const double ratio = cap / std::sqrt(sliding ? force_squared : 1.0);
     const double scale = sliding ? (spring_nonzero ? ratio : 0.0) : 1.0;
     const bool reset = sliding && spring_nonzero;
-    sx = reset ? ratio * (sx + dmx * inv_kt) - dmx * inv_kt : sx;
-    sy = reset ? ratio * (sy + dmy * inv_kt) - dmy * inv_kt : sy;
-    sz = reset ? ratio * (sz + dmz * inv_kt) - dmz * inv_kt : sz;
+    const double tx = dmx * inv_kt, ty = dmy * inv_kt, tz = dmz * inv_kt;
+    sx = reset ? fused(ratio, sx + tx, -tx) : sx;
+    sy = reset ? fused(ratio, sy + ty, -ty) : sy;
+    sz = reset ? fused(ratio, sz + tz, -tz) : sz;
     ftx *= scale, fty *= scale, ftz *= scale;
   }
   const double nx = g.nx[l], ny = g.ny[l], nz = g.nz[l], fn = g.fn[l];
   const double lix = g.lix[l], liy = g.liy[l], liz = g.liz[l];
   const double ljx = g.ljx[l], ljy = g.ljy[l], ljz = g.ljz[l];
-  const double fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
+  const double fx = fused(fn, nx, ftx), fy = fused(fn, ny, fty), fz = fused(fn, nz, ftz);
   b.f_x[l] = fx, b.f_y[l] = fy, b.f_z[l] = fz;
-  b.ti_x[l] = liy * fz - liz * fy, b.ti_y[l] = liz * fx - lix * fz, b.ti_z[l] = lix * fy - liy * fx;
-  b.tj_x[l] = ljy * fz - ljz * fy, b.tj_y[l] = ljz * fx - ljx * fz, b.tj_z[l] = ljx * fy - ljy * fx;
+  b.ti_x[l] = fused(liy, fz, -(liz * fy)), b.ti_y[l] = fused(liz, fx, -(lix * fz));
+  b.ti_z[l] = fused(lix, fy, -(liy * fx));
+  b.tj_x[l] = fused(ljy, fz, -(ljz * fy)), b.tj_y[l] = fused(ljz, fx, -(ljx * fz));
+  b.tj_z[l] = fused(ljx, fy, -(ljy * fx));
   b.s_x[l] = sx, b.s_y[l] = sy, b.s_z[l] = sz;
   b.n_x[l] = nx, b.n_y[l] = ny, b.n_z[l] = nz;
   b.li_x[l] = lix, b.li_y[l] = liy, b.li_z[l] = liz;
@@ -96,33 +111,43 @@ template <bool MaySlide>
   b.normal_force[l] = fn;
 }
 
-/// The contact law of contact_force on each lane of a LawBlock: the arithmetic of
+/// The contact law of contact_force on each lane of N LawBlocks: the arithmetic of
 /// normal_force_magnitude and tangential_force written once per lane, branch-free (the Coulomb
 /// cap is a select), so that the compiler evaluates the lanes as one vector. The selects are
 /// exact: they pick one of two finite values. SkipCap: the cap is left out of a block where no
-/// lane slides (law_outputs); returns whether one did (true without SkipCap).
+/// lane slides (law_outputs); returns how many blocks had a lane that did (N without SkipCap).
+///
+/// N blocks at once (law_group): a block's law is one long chain of dependent operations (the
+/// inverse square root, the normal, the relative velocity, the forces, the cap), and the
+/// processor's window of instructions in flight holds about one block's gathers, law and sums.
+/// The blocks' lanes are independent, so their operations interleaved let it overlap the
+/// chains: the sheared spheres' step 7% faster (README, "Benchmarks"). Each lane's arithmetic is
+/// the same as alone, so the bits are.
 ///
 /// Centred: every sphere sits at its body's centre (SphereFrames::all_centred), so the sphere
 /// offsets are zeros, not gathered; the arithmetic with literal zeros is the same, bit for bit.
 /// Uniform: moreover there is one shape, so every radius and every m_eff is the same number
 /// (`same`), not gathered either.
-template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipCap>
-[[gnu::always_inline]] inline bool law_block(LawBlock& b, const ContactParameters& p, double dt,
+template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipCap, int N>
+[[gnu::always_inline]] inline int law_blocks(LawBlock* const* blocks, const ContactParameters& p, double dt,
                                              const SameSpheres& same) {
   const double kn = p.kn, kt = p.kt, gn = p.gamma_n, gt = p.gamma_t, mu = p.mu, inv_kt = 1.0 / p.kt;
-  LawStage g;
+  LawStage stages[N];
   // The lanes' distances and their inverses from one inverse_sqrt of whole vectors (the centres'
   // difference is computed again in the loop below, by the same operations: keeping it from
   // here made the s = 3 clumps' step 1-4% slower).
 #ifdef __AVX512F__
   constexpr bool vector_inverse = true;
-  {
+#pragma GCC unroll 4
+  for (int k = 0; k < N; ++k) {
+    const LawBlock& b = *blocks[k];
+    LawStage& g = stages[k];
 #pragma GCC ivdep
     for (int l = 0; l < lanes; ++l) {
       const double ax = Centred ? 0.0 : b.a_x[l], ay = Centred ? 0.0 : b.a_y[l], az = Centred ? 0.0 : b.a_z[l];
       const double bx = Centred ? 0.0 : b.b_x[l], by = Centred ? 0.0 : b.b_y[l], bz = Centred ? 0.0 : b.b_z[l];
       const double dx = b.branch_x[l] + ax - bx, dy = b.branch_y[l] + ay - by, dz = b.branch_z[l] + az - bz;
-      g.r[l] = dx * dx + dy * dy + dz * dz;
+      g.r[l] = fused(dz, dz, fused(dy, dy, dx * dx));
     }
     const __m512d r2 = _mm512_load_pd(g.r), inv_r = inverse_sqrt(r2);
     _mm512_store_pd(g.inv_r, inv_r), _mm512_store_pd(g.r, _mm512_mul_pd(r2, inv_r));
@@ -132,77 +157,93 @@ template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipC
 #endif
 #pragma GCC ivdep
   for (int l = 0; l < lanes; ++l) {
-    const double ax = Centred ? 0.0 : b.a_x[l], ay = Centred ? 0.0 : b.a_y[l], az = Centred ? 0.0 : b.a_z[l];
-    const double bx = Centred ? 0.0 : b.b_x[l], by = Centred ? 0.0 : b.b_y[l], bz = Centred ? 0.0 : b.b_z[l];
-    const double ar = Uniform ? same.radius : b.a_r[l], br = Uniform ? same.radius : b.b_r[l];
-    // Sphere centres' difference (i minus j), distance, normal from j to i, overlap.
-    const double dx = b.branch_x[l] + ax - bx;
-    const double dy = b.branch_y[l] + ay - by;
-    const double dz = b.branch_z[l] + az - bz;
-    const double r = vector_inverse ? g.r[l] : std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double inv_r = vector_inverse ? g.inv_r[l] : 1.0 / r;
-    const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
-    const double overlap = ar + br - r;
-    // Levers from each body's centre to where the force acts.
-    double lix, liy, liz, ljx, ljy, ljz;
-    if constexpr (ContactPoint) {
-      const double reach = ar - 0.5 * overlap;
-      lix = ax - reach * nx, liy = ay - reach * ny, liz = az - reach * nz;
-      ljx = lix + b.branch_x[l], ljy = liy + b.branch_y[l], ljz = liz + b.branch_z[l];
-    } else {
-      lix = ax - ar * nx, liy = ay - ar * ny, liz = az - ar * nz;
-      ljx = bx + br * nx, ljy = by + br * ny, ljz = bz + br * nz;
+#pragma GCC unroll 4
+    for (int k = 0; k < N; ++k) {
+      const LawBlock& b = *blocks[k];
+      LawStage& g = stages[k];
+      const double ax = Centred ? 0.0 : b.a_x[l], ay = Centred ? 0.0 : b.a_y[l], az = Centred ? 0.0 : b.a_z[l];
+      const double bx = Centred ? 0.0 : b.b_x[l], by = Centred ? 0.0 : b.b_y[l], bz = Centred ? 0.0 : b.b_z[l];
+      const double ar = Uniform ? same.radius : b.a_r[l], br = Uniform ? same.radius : b.b_r[l];
+      // Sphere centres' difference (i minus j), distance, normal from j to i, overlap.
+      const double dx = b.branch_x[l] + ax - bx;
+      const double dy = b.branch_y[l] + ay - by;
+      const double dz = b.branch_z[l] + az - bz;
+      const double r = vector_inverse ? g.r[l] : std::sqrt(fused(dz, dz, fused(dy, dy, dx * dx)));
+      const double inv_r = vector_inverse ? g.inv_r[l] : 1.0 / r;
+      const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
+      const double overlap = ar + br - r;
+      // Levers from each body's centre to where the force acts.
+      double lix, liy, liz, ljx, ljy, ljz;
+      if constexpr (ContactPoint) {
+        const double reach = fused(-0.5, overlap, ar);
+        lix = fused(-reach, nx, ax), liy = fused(-reach, ny, ay), liz = fused(-reach, nz, az);
+        ljx = lix + b.branch_x[l], ljy = liy + b.branch_y[l], ljz = liz + b.branch_z[l];
+      } else {
+        lix = fused(-ar, nx, ax), liy = fused(-ar, ny, ay), liz = fused(-ar, nz, az);
+        ljx = fused(br, nx, bx), ljy = fused(br, ny, by), ljz = fused(br, nz, bz);
+      }
+      // Relative velocity at the contact: v_i + w_i x l_i - (v_j + image) - w_j x l_j.
+      const double wix = b.wi_x[l], wiy = b.wi_y[l], wiz = b.wi_z[l];
+      const double wjx = b.wj_x[l], wjy = b.wj_y[l], wjz = b.wj_z[l];
+      const double vx = b.v_x[l] + fused(wiy, liz, -(wiz * liy)) - fused(wjy, ljz, -(wjz * ljy));
+      const double vy = b.v_y[l] + fused(wiz, lix, -(wix * liz)) - fused(wjz, ljx, -(wjx * ljz));
+      const double vz = b.v_z[l] + fused(wix, liy, -(wiy * lix)) - fused(wjx, ljy, -(wjy * ljx));
+      const double vn = fused(vz, nz, fused(vy, ny, vx * nx));
+      const double vtx = fused(-vn, nx, vx), vty = fused(-vn, ny, vy), vtz = fused(-vn, nz, vz);
+      const double m = Uniform ? same.m_eff : b.m_eff[l];
+      const double fn = fused(kn, overlap, -(m * gn * vn));
+      // Tangential spring (tangential_force); whether it is zero is asked before the projection.
+      double sx = b.s_x[l], sy = b.s_y[l], sz = b.s_z[l];
+      if constexpr (Update) {
+        sx = fused(vtx, dt, sx), sy = fused(vty, dt, sy), sz = fused(vtz, dt, sz);
+      }
+      g.s0x[l] = sx, g.s0y[l] = sy, g.s0z[l] = sz;
+      if constexpr (Update) {
+        const double sn = fused(sz, nz, fused(sy, ny, sx * nx));
+        sx = fused(-sn, nx, sx), sy = fused(-sn, ny, sy), sz = fused(-sn, nz, sz);
+      }
+      const double dmx = m * gt * vtx, dmy = m * gt * vty, dmz = m * gt * vtz;
+      const double ftx = -fused(kt, sx, dmx), fty = -fused(kt, sy, dmy), ftz = -fused(kt, sz, dmz);
+      g.force_squared[l] = fused(ftz, ftz, fused(fty, fty, ftx * ftx));
+      g.cap[l] = mu * std::abs(fn);
+      g.nx[l] = nx, g.ny[l] = ny, g.nz[l] = nz, g.overlap[l] = overlap;
+      g.lix[l] = lix, g.liy[l] = liy, g.liz[l] = liz, g.ljx[l] = ljx, g.ljy[l] = ljy, g.ljz[l] = ljz;
+      g.fn[l] = fn, g.sx[l] = sx, g.sy[l] = sy, g.sz[l] = sz, g.dmx[l] = dmx, g.dmy[l] = dmy, g.dmz[l] = dmz;
+      g.ftx[l] = ftx, g.fty[l] = fty, g.ftz[l] = ftz;
     }
-    // Relative velocity at the contact: v_i + w_i x l_i - (v_j + image) - w_j x l_j.
-    const double wix = b.wi_x[l], wiy = b.wi_y[l], wiz = b.wi_z[l];
-    const double wjx = b.wj_x[l], wjy = b.wj_y[l], wjz = b.wj_z[l];
-    const double vx = b.v_x[l] + (wiy * liz - wiz * liy) - (wjy * ljz - wjz * ljy);
-    const double vy = b.v_y[l] + (wiz * lix - wix * liz) - (wjz * ljx - wjx * ljz);
-    const double vz = b.v_z[l] + (wix * liy - wiy * lix) - (wjx * ljy - wjy * ljx);
-    const double vn = vx * nx + vy * ny + vz * nz;
-    const double vtx = vx - vn * nx, vty = vy - vn * ny, vtz = vz - vn * nz;
-    const double m = Uniform ? same.m_eff : b.m_eff[l];
-    const double fn = kn * overlap - m * gn * vn;
-    // Tangential spring (tangential_force); whether it is zero is asked before the projection.
-    double sx = b.s_x[l], sy = b.s_y[l], sz = b.s_z[l];
-    if constexpr (Update) {
-      sx += vtx * dt, sy += vty * dt, sz += vtz * dt;
-    }
-    g.s0x[l] = sx, g.s0y[l] = sy, g.s0z[l] = sz;
-    if constexpr (Update) {
-      const double sn = sx * nx + sy * ny + sz * nz;
-      sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
-    }
-    const double dmx = m * gt * vtx, dmy = m * gt * vty, dmz = m * gt * vtz;
-    const double ftx = -(kt * sx + dmx), fty = -(kt * sy + dmy), ftz = -(kt * sz + dmz);
-    g.force_squared[l] = ftx * ftx + fty * fty + ftz * ftz;
-    g.cap[l] = mu * std::abs(fn);
-    g.nx[l] = nx, g.ny[l] = ny, g.nz[l] = nz, g.overlap[l] = overlap;
-    g.lix[l] = lix, g.liy[l] = liy, g.liz[l] = liz, g.ljx[l] = ljx, g.ljy[l] = ljy, g.ljz[l] = ljz;
-    g.fn[l] = fn, g.sx[l] = sx, g.sy[l] = sy, g.sz[l] = sz, g.dmx[l] = dmx, g.dmy[l] = dmy, g.dmz[l] = dmz;
-    g.ftx[l] = ftx, g.fty[l] = fty, g.ftz[l] = ftz;
-    if constexpr (!SkipCap) law_outputs<true>(b, g, l, inv_kt);  // (one loop: the law as one piece)
   }
   if constexpr (!SkipCap) {
-    return true;
-  } else {
-#ifdef __AVX512F__
-    // (One compare of whole vectors: the compiler made the lanes' loop eight scalar ones.)
-    const __m512d cap = _mm512_load_pd(g.cap);
-    const bool any_sliding =
-        _mm512_cmp_pd_mask(_mm512_load_pd(g.force_squared), _mm512_mul_pd(cap, cap), _CMP_GT_OQ) != 0;
-#else
-    bool any_sliding = false;
-    for (int l = 0; l < lanes; ++l) any_sliding |= g.force_squared[l] > g.cap[l] * g.cap[l];
-#endif
-    if (any_sliding) {
 #pragma GCC ivdep
-      for (int l = 0; l < lanes; ++l) law_outputs<true>(b, g, l, inv_kt);
-    } else {
-#pragma GCC ivdep
-      for (int l = 0; l < lanes; ++l) law_outputs<false>(b, g, l, inv_kt);
+    for (int l = 0; l < lanes; ++l) {
+#pragma GCC unroll 4
+      for (int k = 0; k < N; ++k) law_outputs<true>(*blocks[k], stages[k], l, inv_kt);
     }
-    return any_sliding;
+    return N;
+  } else {
+    int sliding_blocks = 0;
+#pragma GCC unroll 4
+    for (int k = 0; k < N; ++k) {
+      LawBlock& b = *blocks[k];
+      LawStage& g = stages[k];
+#ifdef __AVX512F__
+      // (One compare of whole vectors: the compiler made the lanes' loop eight scalar ones.)
+      const __m512d cap = _mm512_load_pd(g.cap);
+      const bool any_sliding =
+          _mm512_cmp_pd_mask(_mm512_load_pd(g.force_squared), _mm512_mul_pd(cap, cap), _CMP_GT_OQ) != 0;
+#else
+      bool any_sliding = false;
+      for (int l = 0; l < lanes; ++l) any_sliding |= g.force_squared[l] > g.cap[l] * g.cap[l];
+#endif
+      if (any_sliding) {
+#pragma GCC ivdep
+        for (int l = 0; l < lanes; ++l) law_outputs<true>(b, g, l, inv_kt);
+      } else {
+#pragma GCC ivdep
+        for (int l = 0; l < lanes; ++l) law_outputs<false>(b, g, l, inv_kt);
+      }
+      sliding_blocks += any_sliding;
+    }
+    return sliding_blocks;
   }
 }
 
@@ -248,10 +289,10 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   const bool sheared = box.tilt_xy_rate != 0.0;
   const SphereOffset* offset = frames.offset.data();
   // Pass 2 for spheres anywhere in their bodies, or all at their centres (Centred: the offsets
-  // are zeros and only the radii are read; law_block), or Uniform (above).
+  // are zeros and only the radii are read; law_blocks), or Uniform (above).
   const SameSpheres same = uniform ? same_spheres(state) : SameSpheres{};
   // Whether the law may leave the Coulomb cap (its square root and division) out of the blocks
-  // where no lane slides (law_block's SkipCap): only when at most an eighth of the blocks slid
+  // where no lane slides (law_blocks' SkipCap): only when at most an eighth of the blocks slid
   // in the last pass that tried it, every 256 passes otherwise. Where blocks slide
   // unpredictably the branch is mispredicted, and costs more than the cap it saves (a sheared
   // flow with half its blocks sliding ran 3% slower; the dense spheres, with 2%, 8% faster).
@@ -260,19 +301,21 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   // Compacted: one sphere per body, the scan's touch_* arrays (find_touching; only when Uniform).
   const auto passes = [&]<bool Centred, bool Uniform, bool SkipCap, bool Compacted, bool RowSums = false>() {
     // Pass 2: the contact law on the touching pairs, in list order, `lanes` at a time: gathered
-    // into a LawBlock, evaluated lane-wise (law_block: the same arithmetic for every lane, so a
+    // into a LawBlock, evaluated lane-wise (law_blocks: the same arithmetic for every lane, so a
     // contact's force does not depend on its place in the list), then added to the bodies in list
-    // order. A short last block repeats its last contact and drops the copies.
-    LawBlock& block = scratch.block;
+    // order. A short last block repeats its last contact and drops the copies. The blocks go
+    // law_group at a time (law_blocks).
     std::int32_t last_pair = -1;
     std::size_t sliding_blocks = 0;
-    const auto law = [&]<bool Skip>() {
+    LawBlock* group[law_group];
+    for (int k = 0; k < law_group; ++k) group[k] = &scratch.group[k];
+    const auto law = [&]<bool Skip, int N>() __attribute__((always_inline)) {
       if (contact_point) {
-        return update ? law_block<true, true, Centred, Uniform, Skip>(block, params, dt, same)
-                      : law_block<true, false, Centred, Uniform, Skip>(block, params, dt, same);
+        return update ? law_blocks<true, true, Centred, Uniform, Skip, N>(group, params, dt, same)
+                      : law_blocks<true, false, Centred, Uniform, Skip, N>(group, params, dt, same);
       }
-      return update ? law_block<false, true, Centred, Uniform, Skip>(block, params, dt, same)
-                    : law_block<false, false, Centred, Uniform, Skip>(block, params, dt, same);
+      return update ? law_blocks<false, true, Centred, Uniform, Skip, N>(group, params, dt, same)
+                    : law_blocks<false, false, Centred, Uniform, Skip, N>(group, params, dt, same);
     };
     const double* const touch_x = scratch.touch_x.data();
     const double* const touch_y = scratch.touch_y.data();
@@ -297,8 +340,14 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     double* const force_rows = sums;
     double* const torque_rows = sums ? sums + 4 * n_bodies : nullptr;
 #endif
-    for (std::size_t start = 0; start < n_hit; start += lanes) {
-      const int used = static_cast<int>(std::min<std::size_t>(lanes, n_hit - start));
+    // A block's candidates, body pairs, body slots and springs' restarts, lane by lane.
+    struct BlockIndex {
+      std::int32_t cand[lanes], pair[lanes], body_i[lanes], body_j[lanes];
+      bool keep[lanes];
+    };
+    // Gathers a block's inputs: the touching pairs start .. start + used - 1, padded.
+    const auto fill = [&](LawBlock& block, std::size_t start, int used, BlockIndex& ix) __attribute__((always_inline)) {
+      (void)ix;
 #ifdef SUPERDEM_LANE_ROWS
       // Whole rows (lane_rows): first the indices and the springs' restarts, lane by lane.
       // (The arrays' data pointers are held here: through the stores into the block and the
@@ -306,8 +355,11 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
       const std::int32_t* const pair_of = list.pair_of.data();
       const BodyPair* const body_pairs = list.body_pairs.data();
       std::int64_t* const last_touch = list.last_touch.data();
-      std::int32_t cand[lanes], pair[lanes], body_i[lanes], body_j[lanes];
-      bool keep[lanes];
+      std::int32_t(&cand)[lanes] = ix.cand;
+      std::int32_t(&pair)[lanes] = ix.pair;
+      std::int32_t(&body_i)[lanes] = ix.body_i;
+      std::int32_t(&body_j)[lanes] = ix.body_j;
+      bool(&keep)[lanes] = ix.keep;
       if constexpr (Compacted) {
         // One sphere per body: the scan wrote the lanes' candidates, body slots and restarts in
         // touching order, padded, and marked the touches (find_touching): whole-vector copies.
@@ -412,11 +464,16 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         block.s_x[l] = xi.x(), block.s_y[l] = xi.y(), block.s_z[l] = xi.z();
       }
 #endif
-      if (SkipCap) {
-        sliding_blocks += law.template operator()<true>();
-      } else {
-        law.template operator()<false>();
-      }
+    };
+    // Adds a block's forces and torques to the bodies' sums in list order, and stores its springs
+    // (and, when asked, the totals and records).
+    const auto sum = [&](LawBlock& block, std::size_t start, int used, const BlockIndex& ix) __attribute__((always_inline)) {
+      (void)ix;
+#ifdef SUPERDEM_LANE_ROWS
+      const std::int32_t(&cand)[lanes] = ix.cand;
+      const std::int32_t(&body_i)[lanes] = ix.body_i;
+      const std::int32_t(&body_j)[lanes] = ix.body_j;
+#endif
 #ifdef SUPERDEM_LANE_ROWS
       if (!observe && !options.records) {  // (a step's pass: the sums and the springs only)
         using namespace lane_rows;
@@ -456,7 +513,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
           }
           _mm256_store_pd(row(force_rows, body_i[used - 1]), force_i);
           _mm256_store_pd(row(torque_rows, body_i[used - 1]), torque_i);
-          continue;
+          return;
         }
         // Body i's sums stay in registers while consecutive lanes share it (the list is in key
         // order, so they often do): a masked store is not forwarded to the next load of the
@@ -479,7 +536,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
           store(spring[cand[l]], xi[l]);
         }
         store(force[body_i[used - 1]], force_i), store(torque[body_i[used - 1]], torque_i);
-        continue;
+        return;
       }
 #endif
       for (int l = 0; l < used; ++l) {
@@ -510,6 +567,26 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
                                       block.normal_force[l], f, d,
                                       Vec3(block.li_x[l], block.li_y[l], block.li_z[l])});
         last_pair = p;
+      }
+    };
+    // Whole groups, also at the end of the list: a block past it repeats the last pair and is
+    // dropped (so that every contact goes through the same code, whose rounding, with the
+    // compiler's choice of fused multiply-adds, is then the same wherever the contact sits).
+    for (std::size_t start = 0; start < n_hit; start += law_group * lanes) {
+      BlockIndex ix[law_group];
+      int used[law_group];
+      for (int k = 0; k < law_group; ++k) {
+        const std::size_t first = start + static_cast<std::size_t>(k * lanes);
+        used[k] = first < n_hit ? static_cast<int>(std::min<std::size_t>(lanes, n_hit - first)) : 0;
+        if (used[k] > 0) {
+          fill(*group[k], first, used[k], ix[k]);
+        } else {
+          fill(*group[k], n_hit - 1, 1, ix[k]);
+        }
+      }
+      sliding_blocks += law.template operator()<SkipCap, law_group>();
+      for (int k = 0; k < law_group; ++k) {
+        if (used[k] > 0) sum(*group[k], start + static_cast<std::size_t>(k * lanes), used[k], ix[k]);
       }
     }
 #ifdef SUPERDEM_LANE_ROWS

@@ -29,6 +29,8 @@ struct WallContacts {
 
 /// Contacts evaluated together by the force pass (one AVX-512 vector of doubles).
 inline constexpr int lanes = 8;
+/// Blocks of `lanes` contacts whose law the force pass evaluates together (compute_forces).
+inline constexpr int law_group = 4;
 
 /// One block of `lanes` touching sphere pairs, a structure of arrays: the contact law's inputs
 /// gathered from the bodies, spheres and springs, and its outputs (force_pass.cpp).
@@ -73,7 +75,7 @@ struct ForceScratch {
   /// torques; whole-row loads and stores, which the next load of the same row takes from the
   /// store (a masked store of three doubles it waits for).
   std::vector<double> row_sums;
-  LawBlock block;                       ///< the contact law's lanes
+  LawBlock group[law_group];            ///< the contact law's lanes, law_group blocks at a time
   /// For the force pass's choice of law (compute_forces): the blocks of the last pass that
   /// tried leaving the cap out and how many of them slid (reset to none slid, so that the next
   /// pass tries again, after 256 passes that did not try), and the passes since one tried.

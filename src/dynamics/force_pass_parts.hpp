@@ -98,7 +98,7 @@ struct SameSpheres {
   double radius = 0.0, m_eff = 0.0;
 };
 
-/// Whether every sphere is at its body's centre and of one shape (law_block's Uniform).
+/// Whether every sphere is at its body's centre and of one shape (law_blocks' Uniform).
 inline bool uniform_spheres(const SystemState& state, const SphereFrames& frames) {
   return frames.all_centred && state.shapes.size() == 1;
 }
