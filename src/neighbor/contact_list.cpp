@@ -350,6 +350,19 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
     const Shape& si = state.shapes[bodies.shape[bp.i]];
     const Shape& sj = state.shapes[bodies.shape[bp.j]];
     const Vec3 d = images.minimum_image(bodies.position[bp.i] - bodies.position[bp.j]);
+    if (frames.first[bp.i + 1] - frames.first[bp.i] == 1 && frames.first[bp.j + 1] - frames.first[bp.j] == 1) {
+      // One sphere each (the cull keeps it): the pair test below on those two, the same operations.
+      const int a = frames.first[bp.i], b = frames.first[bp.j];
+      const SphereOffset &oa = frames.offset[a], &ob = frames.offset[b];
+      const double dx = d.x() + oa.x - ob.x, dy = d.y() + oa.y - ob.y, dz = d.z() + oa.z - ob.z;
+      const double cut = oa.radius + (ob.radius + skin_);
+      if (dx * dx + dy * dy + dz * dz < cut * cut) {
+        sphere_a.push_back(a);
+        sphere_b.push_back(b);
+        pair_of.push_back(static_cast<std::int32_t>(p));
+      }
+      continue;
+    }
     const Quat& qi = bodies.orientation[bp.i];
     const Quat& qj = bodies.orientation[bp.j];
     cull(bp.i, qi, si, qj, -d, sj, near_i_);  // j's centre seen from i is at -d
