@@ -6,8 +6,9 @@ namespace superdem {
 
 namespace {
 
-/// Wraps the bodies [begin, end) that are outside, body by body.
-void wrap_bodies(const Box& box, Bodies& bodies, std::size_t begin, std::size_t end) {
+/// Wraps the bodies [begin, end) that are outside, body by body; returns whether one crossed y.
+bool wrap_bodies(const Box& box, Bodies& bodies, std::size_t begin, std::size_t end) {
+  bool crossed_y = false;
   // The box in locals: a body's writes cannot alias them, so they stay in registers.
   const Vec3 lo = box.lo, length = box.length;
   const Vec3 hi(lo.x() + length.x(), lo.y() + length.y(), lo.z() + length.z());
@@ -20,6 +21,7 @@ void wrap_bodies(const Box& box, Bodies& bodies, std::size_t begin, std::size_t 
     const bool out_y = periodic_y && (x.y() < lo.y() || x.y() >= hi.y());
     const bool out_z = periodic_z && (x.z() < lo.z() || x.z() >= hi.z());
     if (!(out_x || out_y || out_z)) continue;
+    crossed_y |= out_y;
     if (periodic_y) {
       while (x.y() >= hi.y()) {
         x.y() -= length.y();
@@ -46,11 +48,12 @@ void wrap_bodies(const Box& box, Bodies& bodies, std::size_t begin, std::size_t 
       }
     }
   }
+  return crossed_y;
 }
 
 }  // namespace
 
-void wrap_into_box(const Box& box, Bodies& bodies, std::size_t count) {
+bool wrap_into_box(const Box& box, Bodies& bodies, std::size_t count) {
   const std::size_t n = count < bodies.size() ? count : bodies.size();
   // Almost every body is inside: blocks of eight bodies (24 doubles of the flat array) are
   // first tested at once against the box's bounds repeated eight times (minus and plus infinity
@@ -64,14 +67,16 @@ void wrap_into_box(const Box& box, Bodies& bodies, std::size_t count) {
     upper[k] = box.periodic[a] ? box.lo(a) + box.length(a) : std::numeric_limits<double>::infinity();
   }
   const double* x = bodies.position.data()->data();
+  bool crossed_y = false;
   std::size_t begin = 0;
   for (; begin + group <= n; begin += group) {
     const double* block = x + 3 * begin;
     int outside = 0;
     for (std::size_t k = 0; k < width; ++k) outside |= (block[k] < lower[k]) | (block[k] >= upper[k]);
-    if (outside) wrap_bodies(box, bodies, begin, begin + group);
+    if (outside) crossed_y |= wrap_bodies(box, bodies, begin, begin + group);
   }
-  wrap_bodies(box, bodies, begin, n);
+  crossed_y |= wrap_bodies(box, bodies, begin, n);
+  return crossed_y;
 }
 
 }  // namespace superdem

@@ -136,7 +136,8 @@ inline Box box_at_built_tilt(const Box& box, double built_tilt) {
 
 /// Wraps body centres back into the box; updates the image counters. With a tilt, a body that
 /// crosses y also gets the velocity jump of its new image (Lees-Edwards). Every body, or the
-/// first `count` slots (the parallel engine's owned bodies).
-void wrap_into_box(const Box& box, Bodies& bodies, std::size_t count = static_cast<std::size_t>(-1));
+/// first `count` slots (the parallel engine's owned bodies). Returns whether a body crossed y
+/// (its move unwrapped at another tilt than the current one then jumps: MoveBound).
+bool wrap_into_box(const Box& box, Bodies& bodies, std::size_t count = static_cast<std::size_t>(-1));
 
 }  // namespace superdem

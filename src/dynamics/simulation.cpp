@@ -39,7 +39,7 @@ void Simulation::step(bool measure) {
   kick(bodies, state_.shapes, 0.5 * dt, all_bodies, forced_.listed());  // 1
   list_.note_drift(drift(bodies, state_.shapes, dt, settings_.rotation), state_.box);  // 2
   state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;        // 3 (homogeneous shear)
-  wrap_into_box(state_.box, bodies);
+  list_.note_wrap(wrap_into_box(state_.box, bodies), state_.box);
   const std::int64_t evaluation = state_.step + 1;
   if (list_.needs_rebuild(state_)) {                         // 4, 5: all frames, a new list
     frames_.update(state_);

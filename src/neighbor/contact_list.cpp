@@ -491,8 +491,10 @@ bool ContactList::needs_rebuild(const SystemState& state) const {
   const Box at_build = box_at_built_tilt(state.box, built_tilt_);
   if (all_orientation_free(state.shapes)) {
     // (Measured only when the bound since the last measurement could reach the skin; in a box
-    // that changed, every step.)
-    const double moves = moves_.bound_or_measure(box_change == 0.0, skin_, [&] {
+    // whose lengths changed, every step.)
+    // (The limit leaves room for the box's change, which the test adds.)
+    const bool lengths_unchanged = state.box.length == built_length_;
+    const double moves = moves_.bound_or_measure(lengths_unchanged, skin_ - box_change, [&] {
       const auto [first, second] = largest_two_centre_moves(at_build, bodies, built_unwrapped_, bodies.size());
       return first + second;
     });

@@ -64,7 +64,7 @@ inline double coordinate_scale(const Box& box) {
 }
 
 /// A running upper bound on a measured centre move (one body's, or the sum of two bodies'),
-/// for centred spheres in an unchanged box: the last measurement plus, for each drift since,
+/// for centred spheres in a box of unchanged lengths: the last measurement plus, for each drift since,
 /// `terms` times sqrt(3) times the drift's largest coordinate move (a centre moves by at most
 /// sqrt(3) times its largest coordinate move). A rebuild test asks skip() first and measures
 /// only when the bound could reach its limit, so it decides exactly as if it had measured every
@@ -72,7 +72,10 @@ inline double coordinate_scale(const Box& box) {
 ///
 /// Safety: skip() answers only after a drift was noted since the last test, and never after
 /// forget(); a caller that moves bodies otherwise (by hand, a box scaling) must forget(). A new
-/// list starts forgotten: its first test measures.
+/// list starts forgotten: its first test measures. A sheared box's tilt may change: the moves
+/// are unwrapped at the tilt of the build (box_at_built_tilt), where only a body's crossing of
+/// y moves them, by the tilt's change since the build; so a crossing at another tilt than the
+/// build's forgets (ContactList::note_wrap).
 ///
 /// Rounding: a drift moves a coordinate x by dt v_k to within half an ulp of x, which
 /// add_drift adds (an ulp of `coordinate_scale`, the largest |x| in the box); a measurement is
@@ -96,14 +99,14 @@ class MoveBound {
     return true;
   }
   double value() const { return base_ + terms_ * growth_; }
-  /// What a rebuild test compares with its limit: the bound when skip(limit) allows it in an
-  /// unchanged box, else `measure()`, remembered as the new base (forgotten in a box that
-  /// changed, where the measurement carries the box's own change).
+  /// What a rebuild test compares with its limit: the bound when skip(limit) allows it in a box
+  /// of unchanged lengths, else `measure()`, remembered as the new base (forgotten in a box whose
+  /// lengths changed, where the measurement carries the box's own change).
   template <class Measure>
-  double bound_or_measure(bool box_unchanged, double limit, Measure&& measure) {
-    if (box_unchanged && skip(limit)) return value();
+  double bound_or_measure(bool lengths_unchanged, double limit, Measure&& measure) {
+    if (lengths_unchanged && skip(limit)) return value();
     const double measurement = measure();
-    if (box_unchanged) {
+    if (lengths_unchanged) {
       measured(measurement);
     } else {
       forget();
@@ -141,6 +144,11 @@ class ContactList {
     moves_.add_drift(largest_coordinate_move, coordinate_scale(box));
   }
   void forget_moves() { moves_.forget(); }
+  /// After a wrap: whether a body crossed y (wrap_into_box), which moves the bodies' moves at
+  /// the build's tilt when the tilt has changed since (MoveBound).
+  void note_wrap(bool crossed_y, const Box& box) {
+    if (crossed_y && box.tilt_xy != built_tilt_) moves_.forget();
+  }
 
   /// Largest periodic reach the list needs: half the box must exceed it (checked at start-up).
   double required_reach(const SystemState& state) const;

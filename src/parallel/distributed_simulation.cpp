@@ -350,9 +350,10 @@ double DistributedSimulation::largest_displacement(double box_change) {
   const Bodies& bodies = state_.bodies;
   const Box at_build = box_at_built_tilt(state_.box, built_tilt_);
   if (all_orientation_free(state_.shapes)) {
-    // A bound below half the skin cannot make the vote rebuild, nor can it keep another rank's
-    // larger measured move from doing so: the vote decides as if every rank had measured.
-    return moves_.bound_or_measure(box_change == 0.0, 0.5 * settings_.skin, [&] {
+    // A bound below half of what the skin leaves beside the box's change cannot make the vote
+    // rebuild, nor can it keep another rank's larger measured move from doing so: the vote
+    // decides as if every rank had measured.
+    return moves_.bound_or_measure(state_.box.length == built_length_, 0.5 * (settings_.skin - box_change), [&] {
       return largest_two_centre_moves(at_build, bodies, built_unwrapped_, owned_).first;
     });
   }
@@ -373,7 +374,8 @@ void DistributedSimulation::step(bool measure) {
   kick(bodies, state_.shapes, 0.5 * dt, owned_, forced_.listed());  // 1
   moves_.add_drift(drift(bodies, state_.shapes, dt, settings_.rotation, owned_), coordinate_scale(state_.box));  // 2
   state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;                // 3
-  wrap_into_box(state_.box, bodies, owned_);
+  // (A crossing of y at another tilt than the build's moves the moves: MoveBound.)
+  if (wrap_into_box(state_.box, bodies, owned_) && state_.box.tilt_xy != built_tilt_) moves_.forget();
   const double box_change = (state_.box.length - built_length_).cwiseAbs().maxCoeff() +
                             std::abs(state_.box.tilt_xy - built_tilt_);
   const double local_largest = largest_displacement(box_change);

@@ -145,8 +145,8 @@ class DistributedSimulation : public Engine {
   void agree_listed_ghosts();
   void migrate(std::vector<ContactSpring>& carried);
   void mark_built();
-  /// This rank's vote: its largest move bound since the build, or (centred spheres, an
-  /// unchanged box) MoveBound's bound when that stays below half the skin.
+  /// This rank's vote: its largest move bound since the build, or (centred spheres, box lengths
+  /// unchanged) MoveBound's bound when that stays below half of skin - box_change.
   double largest_displacement(double box_change);
   void add_body_forces();
   ContactTotals evaluate_unchanged(std::vector<ContactRecord>* records) const;

@@ -40,6 +40,13 @@ SystemState random_spheres(int n, int shapes, double length, unsigned seed) {
   return s;
 }
 
+/// How many bodies are away from their first image along y (have crossed y, net).
+int crossings(const Bodies& bodies) {
+  int n = 0;
+  for (const Eigen::Vector3i& image : bodies.image) n += image.y() != 0;
+  return n;
+}
+
 Vec3 unwrapped(const Box& box, const Bodies& bodies, std::size_t b) {
   const Eigen::Vector3i& n = bodies.image[b];
   return bodies.position[b] + Vec3(n.x() * box.length.x() + n.y() * box.tilt_xy, n.y() * box.length.y(),
@@ -323,20 +330,52 @@ TEST(PerBodyLoops, TheListMeasuresMovesAfterItForgetsThem) {
   EXPECT_TRUE(list.needs_rebuild(s));
 }
 
+TEST(PerBodyLoops, ACrossingOfYAtAChangedTiltIsMeasuredNotBounded) {
+  // In a sheared box the moves are unwrapped at the build's tilt, where a body's crossing of y
+  // at another tilt moves it by the tilt's change: the list must measure after it, not trust the
+  // drift bound. Body 0 sits just below the top of the box and drifts across it after the tilt
+  // has changed by 0.6 skin: measured, its move (0.6 skin) plus the box's change exceeds the
+  // skin; the bound (a drift of 2e-9) would not.
+  const double skin = 0.1;
+  for (const bool noted : {true, false}) {
+    SystemState s = random_spheres(100, 1, 12.0, 5);
+    s.box.tilt_xy_rate = 1.0;
+    s.bodies.position[0].y() = s.box.lo.y() + s.box.length.y() - 1e-9;
+    SphereFrames frames = frames_of(s);
+    ContactList list(skin);
+    list.build(s, frames, -1);
+    ASSERT_FALSE(list.needs_rebuild(s));
+    s.box.tilt_xy += 0.6 * skin;
+    s.bodies.position[0].y() += 2e-9;
+    list.note_drift(2e-9, s.box);
+    const bool crossed = wrap_into_box(s.box, s.bodies);
+    ASSERT_TRUE(crossed);
+    ASSERT_EQ(s.bodies.image[0].y(), 1);
+    if (noted) list.note_wrap(crossed, s.box);
+    EXPECT_EQ(list.needs_rebuild(s), noted) << (noted ? "the crossing was noted" : "the bound alone says no");
+  }
+}
+
 TEST(PerBodyLoops, AGasRunWithTheMoveBoundAndSparseKicksIsTheMeasuredDenseRunBitForBit) {
   // A gas of spheres of one and of two sizes: once stepped as it comes (the move bound skips
   // rebuild tests, the kicks and zeroing visit only the bodies in contact), once with every
   // step measured and dense (mutable_state() forgets the bound and the forced bodies). The
   // same rebuilds on the same steps and the same end state, bit for bit.
-  for (int shapes : {1, 2}) {
+  // Also one size in a sheared (Lees-Edwards) box, its tilt changing every step, with bodies
+  // crossing y (where the bound must be forgotten: note_wrap).
+  for (const auto [shapes, tilt_rate] : {std::pair{1, 0.0}, std::pair{2, 0.0}, std::pair{1, 2.0}}) {
     // On a cubic lattice of spacing 16 / 7 (no sphere is wider than 1.5), jittered by 0.3.
     SystemState start = random_spheres(300, shapes, 16.0, 9);
+    start.box.tilt_xy_rate = tilt_rate;
     std::mt19937_64 rng(2);
     std::uniform_real_distribution<double> jitter(-0.3, 0.3);
     for (std::size_t b = 0; b < start.bodies.size(); ++b) {
       const double spacing = 16.0 / 7.0;
       const Vec3 site(static_cast<double>(b % 7), static_cast<double>(b / 7 % 7), static_cast<double>(b / 49));
       start.bodies.position[b] = (site + Vec3::Constant(0.5)) * spacing + Vec3(jitter(rng), jitter(rng), jitter(rng));
+      // (Sheared: the lattice half a spacing up, so that a layer sits across y's boundary; the
+      // simulation wraps it in.)
+      if (tilt_rate != 0.0) start.bodies.position[b].y() += 0.5 * spacing;
       start.bodies.force[b].setZero();
     }
     SimulationSettings settings;
@@ -358,7 +397,10 @@ TEST(PerBodyLoops, AGasRunWithTheMoveBoundAndSparseKicksIsTheMeasuredDenseRunBit
     ASSERT_GT(builds_measured.size(), 5u) << "the gas must rebuild for the test to mean anything";
     EXPECT_GT(sparse_steps, 1000) << "the kicks must have been sparse on most steps";
     EXPECT_GT(pushed, 0u) << "and some bodies in contact";
-    EXPECT_EQ(builds_bounded, builds_measured) << shapes << " shapes";
+    EXPECT_EQ(builds_bounded, builds_measured) << shapes << " shapes, tilt rate " << tilt_rate;
+    if (tilt_rate != 0.0) {
+      EXPECT_GT(crossings(bounded.state().bodies), 5) << "bodies must cross y for the sheared case to mean anything";
+    }
     const Bodies& a = bounded.state().bodies;
     const Bodies& b = measured.state().bodies;
     for (std::size_t k = 0; k < a.size(); ++k) {
