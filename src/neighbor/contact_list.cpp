@@ -233,7 +233,8 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
   std::vector<std::pair<SpringKey, Vec3>> carried;
   carried.reserve(springs.size());
   for (const ContactSpring& c : springs) carried.push_back({{c.body_i, c.body_j, c.sphere_i, c.sphere_j}, c.spring});
-  std::sort(carried.begin(), carried.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  const auto key_before = [](const auto& a, const auto& b) { return a.first < b.first; };
+  if (!std::is_sorted(carried.begin(), carried.end(), key_before)) std::sort(carried.begin(), carried.end(), key_before);
   carried.erase(std::unique(carried.begin(), carried.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
                 carried.end());
   // The carried springs this list must take: those of pairs with a body in scope.
@@ -526,10 +527,12 @@ std::vector<ContactSpring> ContactList::touching_springs(const SystemState& stat
 }
 
 void sort_springs(std::vector<ContactSpring>& springs) {
-  std::sort(springs.begin(), springs.end(), [](const ContactSpring& a, const ContactSpring& b) {
+  const auto before = [](const ContactSpring& a, const ContactSpring& b) {
     return std::tie(a.body_i, a.body_j, a.sphere_i, a.sphere_j) <
            std::tie(b.body_i, b.body_j, b.sphere_i, b.sphere_j);
-  });
+  };
+  // (A serial list is in key order already: then one pass, not a sort.)
+  if (!std::is_sorted(springs.begin(), springs.end(), before)) std::sort(springs.begin(), springs.end(), before);
 }
 
 void ContactList::touching_springs(const SystemState& state, const SphereFrames& frames, std::int64_t step,
