@@ -570,8 +570,9 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
       }
     };
     // Whole groups, also at the end of the list: a block past it repeats the last pair and is
-    // dropped (so that every contact goes through the same code, whose rounding, with the
-    // compiler's choice of fused multiply-adds, is then the same wherever the contact sits).
+    // dropped, so that every contact goes through the one instantiation (with the fused
+    // operations written out its rounding would be the same in another, but there is less code).
+    // Such a block counts in the cap's choice (at most three a pass, against the pass's blocks).
     for (std::size_t start = 0; start < n_hit; start += law_group * lanes) {
       BlockIndex ix[law_group];
       int used[law_group];
