@@ -111,27 +111,29 @@ template <bool MaySlide>
   b.normal_force[l] = fn;
 }
 
-/// The contact law of contact_force on each lane of N LawBlocks: the arithmetic of
+/// The contact law of contact_force on each lane of law_group LawBlocks: the arithmetic of
 /// normal_force_magnitude and tangential_force written once per lane, branch-free (the Coulomb
 /// cap is a select), so that the compiler evaluates the lanes as one vector. The selects are
 /// exact: they pick one of two finite values. SkipCap: the cap is left out of a block where no
-/// lane slides (law_outputs); returns how many blocks had a lane that did (N without SkipCap).
+/// lane slides (law_outputs); returns how many blocks had a lane that did (all without SkipCap).
 ///
-/// N blocks at once (law_group): a block's law is one long chain of dependent operations (the
+/// law_group blocks at once: a block's law is one long chain of dependent operations (the
 /// inverse square root, the normal, the relative velocity, the forces, the cap), and the
 /// processor's window of instructions in flight holds about one block's gathers, law and sums.
 /// The blocks' lanes are independent, so their operations interleaved let it overlap the
-/// chains: the sheared spheres' step 7% faster (README, "Benchmarks"). Each lane's arithmetic is
-/// the same as alone, so the bits are.
+/// chains: the sheared spheres' step about 9% faster (README, "Benchmarks"). A lane's rounding does
+/// not depend on its block's place in the group, nor on the path, because every fused
+/// multiply-add is written out (fused) and the compiler fuses no other.
 ///
 /// Centred: every sphere sits at its body's centre (SphereFrames::all_centred), so the sphere
 /// offsets are zeros, not gathered; the arithmetic with literal zeros is the same, bit for bit.
 /// Uniform: moreover there is one shape, so every radius and every m_eff is the same number
 /// (`same`), not gathered either.
-template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipCap, int N>
+template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipCap>
 [[gnu::always_inline]] inline int law_blocks(LawBlock* const* blocks, const ContactParameters& p, double dt,
                                              const SameSpheres& same) {
   const double kn = p.kn, kt = p.kt, gn = p.gamma_n, gt = p.gamma_t, mu = p.mu, inv_kt = 1.0 / p.kt;
+  constexpr int N = law_group;
   LawStage stages[N];
   // The lanes' distances and their inverses from one inverse_sqrt of whole vectors (the centres'
   // difference is computed again in the loop below, by the same operations: keeping it from
@@ -309,13 +311,13 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     std::size_t sliding_blocks = 0;
     LawBlock* group[law_group];
     for (int k = 0; k < law_group; ++k) group[k] = &scratch.group[k];
-    const auto law = [&]<bool Skip, int N>() __attribute__((always_inline)) {
+    const auto law = [&]<bool Skip>() __attribute__((always_inline)) {
       if (contact_point) {
-        return update ? law_blocks<true, true, Centred, Uniform, Skip, N>(group, params, dt, same)
-                      : law_blocks<true, false, Centred, Uniform, Skip, N>(group, params, dt, same);
+        return update ? law_blocks<true, true, Centred, Uniform, Skip>(group, params, dt, same)
+                      : law_blocks<true, false, Centred, Uniform, Skip>(group, params, dt, same);
       }
-      return update ? law_blocks<false, true, Centred, Uniform, Skip, N>(group, params, dt, same)
-                    : law_blocks<false, false, Centred, Uniform, Skip, N>(group, params, dt, same);
+      return update ? law_blocks<false, true, Centred, Uniform, Skip>(group, params, dt, same)
+                    : law_blocks<false, false, Centred, Uniform, Skip>(group, params, dt, same);
     };
     const double* const touch_x = scratch.touch_x.data();
     const double* const touch_y = scratch.touch_y.data();
@@ -585,7 +587,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
           fill(*group[k], n_hit - 1, 1, ix[k]);
         }
       }
-      sliding_blocks += law.template operator()<SkipCap, law_group>();
+      sliding_blocks += law.template operator()<SkipCap>();
       for (int k = 0; k < law_group; ++k) {
         if (used[k] > 0) sum(*group[k], start + static_cast<std::size_t>(k * lanes), used[k], ix[k]);
       }

@@ -75,7 +75,7 @@ inline double coordinate_scale(const Box& box) {
 /// list starts forgotten: its first test measures. A sheared box's tilt may change: the moves
 /// are unwrapped at the tilt of the build (box_at_built_tilt), where only a body's crossing of
 /// y moves them, by the tilt's change since the build; so a crossing at another tilt than the
-/// build's forgets (ContactList::note_wrap).
+/// build's forgets (note_wrap).
 ///
 /// Rounding: a drift moves a coordinate x by dt v_k to within half an ulp of x, which
 /// add_drift adds (an ulp of `coordinate_scale`, the largest |x| in the box); a measurement is
@@ -99,6 +99,11 @@ class MoveBound {
     return true;
   }
   double value() const { return base_ + terms_ * growth_; }
+  /// After a wrap: a body's crossing of y (wrap_into_box) at a tilt other than the build's
+  /// moves its move unwrapped at the build's tilt, so the bound is forgotten.
+  void note_wrap(bool crossed_y, double tilt, double built_tilt) {
+    if (crossed_y && tilt != built_tilt) forget();
+  }
   /// What a rebuild test compares with its limit: the bound when skip(limit) allows it in a box
   /// of unchanged lengths, else `measure()`, remembered as the new base (forgotten in a box whose
   /// lengths changed, where the measurement carries the box's own change).
@@ -144,11 +149,8 @@ class ContactList {
     moves_.add_drift(largest_coordinate_move, coordinate_scale(box));
   }
   void forget_moves() { moves_.forget(); }
-  /// After a wrap: whether a body crossed y (wrap_into_box), which moves the bodies' moves at
-  /// the build's tilt when the tilt has changed since (MoveBound).
-  void note_wrap(bool crossed_y, const Box& box) {
-    if (crossed_y && box.tilt_xy != built_tilt_) moves_.forget();
-  }
+  /// After a wrap: whether a body crossed y (wrap_into_box; MoveBound::note_wrap).
+  void note_wrap(bool crossed_y, const Box& box) { moves_.note_wrap(crossed_y, box.tilt_xy, built_tilt_); }
 
   /// Largest periodic reach the list needs: half the box must exceed it (checked at start-up).
   double required_reach(const SystemState& state) const;

@@ -374,8 +374,7 @@ void DistributedSimulation::step(bool measure) {
   kick(bodies, state_.shapes, 0.5 * dt, owned_, forced_.listed());  // 1
   moves_.add_drift(drift(bodies, state_.shapes, dt, settings_.rotation, owned_), coordinate_scale(state_.box));  // 2
   state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;                // 3
-  // (A crossing of y at another tilt than the build's moves the moves: MoveBound.)
-  if (wrap_into_box(state_.box, bodies, owned_) && state_.box.tilt_xy != built_tilt_) moves_.forget();
+  moves_.note_wrap(wrap_into_box(state_.box, bodies, owned_), state_.box.tilt_xy, built_tilt_);
   const double box_change = (state_.box.length - built_length_).cwiseAbs().maxCoeff() +
                             std::abs(state_.box.tilt_xy - built_tilt_);
   const double local_largest = largest_displacement(box_change);
