@@ -1,9 +1,12 @@
 #include "neighbor/contact_list.hpp"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <tuple>
 #include <utility>
 
@@ -14,50 +17,43 @@
 
 namespace superdem {
 
-namespace {
-
-/// Key of a sphere pair by global identities, for carrying springs across rebuilds.
-struct SpringKey {
-  std::int64_t body_i, body_j;
-  std::int32_t sphere_i, sphere_j;
-  auto tie() const { return std::tie(body_i, body_j, sphere_i, sphere_j); }
-  bool operator<(const SpringKey& o) const { return tie() < o.tie(); }
-  bool operator==(const SpringKey& o) const { return tie() == o.tie(); }
-};
-
-}  // namespace
-
 double ContactList::required_reach(const SystemState& state) const {
   double largest = 0.0;
   for (int s : state.bodies.shape) largest = std::max(largest, state.shapes[s].bounding_radius);
   return 2.0 * largest + skin_;
 }
 
-/// The body pairs of the cell path: bodies binned by cell (a counting sort, so each cell's
-/// bodies are contiguous, with their centres and bounding radii), then every pair of cells within the
-/// stencil visited once, the cell with itself and each neighbour cell of higher index, with
-/// the lattice vector of the neighbour's image added to its centres. The stencil is the 3 x 3
-/// x 3 cells around, except that in the rows across y's periodic boundary the x offsets
-/// follow the image's tilt shift s (in cells, +-tilt / width, the tilt within half the box):
-/// -ceil(s) - 1 to -floor(s) + 1, which holds every centre within one cell of the shifted image
-/// and mirrors itself (-s on the other side), so that the pair of cells is met from both or
-/// neither. No minimum image per pair: with at least 3 cells per axis (and 4 along x in a
-/// tilted box) the stencil's cells are distinct, so a pair within reach is met exactly once, at the image that brings it within
-/// reach. Centres are first reduced into the box (periodic axes), so that a centre's
-/// cell and its coordinates agree; the reduction changes a centre by a lattice vector, which no
-/// distance modulo the lattice sees.
-void ContactList::bin_pairs(const SystemState& state, const Eigen::Vector3i& cells,
+/// The body pairs of the cell path. Centres are first reduced into the box (periodic axes),
+/// so that a centre's cell and its coordinates agree (the reduction changes a centre by a
+/// lattice vector, which no distance modulo the lattice sees), and binned in cells of at least
+/// the reach, with a layer of cells around the box that holds the images of the centres in the
+/// box's outer cells: each image at its own coordinates (with the tilt across y, then brought
+/// within x's layer), so that every image within reach of a centre in the box lies in one of
+/// the 3 x 3 x 3 cells around it. The cells are numbered x fastest and binned by a counting
+/// sort, so that the three cells of a row of that block are one run of entries: a body is
+/// tested against its nine runs, without branches (a cell holds one or two bodies: nested loops
+/// over cell pairs were mostly mispredicted loop exits). A pair is kept by the body of the
+/// smaller id, at the one image within reach (the box is more than twice the reach across,
+/// check_box_reach), so it is met exactly once. The bodies are visited in slot order and each
+/// one's partners put in id order: in the serial engine (slots in id order) the pairs come out
+/// in key order (returns whether they do), and need no sort_body_pairs.
+bool ContactList::bin_pairs(const SystemState& state, const Eigen::Vector3i& cells,
                             const std::vector<char>* owned) {
   const Bodies& bodies = state.bodies;
   const Box& box = state.box;
   const int n = static_cast<int>(bodies.size());
-  const int cell_count = cells.prod();
   const Vec3 inverse(1.0 / box.length.x(), 1.0 / box.length.y(), 1.0 / box.length.z());
-  const double tilt = tilt_within_half_box(box);  // (the same images; the stencil stays 4 cells wide)
-  auto index = [&](int x, int y, int z) { return (z * cells.y() + y) * cells.x() + x; };
+  const double tilt = tilt_within_half_box(box);  // (the same images)
+  const int wide_x = cells.x() + 2, wide_y = cells.y() + 2, wide_count = wide_x * wide_y * (cells.z() + 2);
+  // Cells -1 to cells(a) along each axis: the box's, and the layer around it.
+  auto index = [&](int x, int y, int z) { return ((z + 1) * wide_y + (y + 1)) * wide_x + (x + 1); };
+  auto cell_of = [&](double x, int a) {
+    return static_cast<int>(std::floor((x - box.lo(a)) * inverse(a) * cells(a)));
+  };
+  const Vec3 x_image(box.length.x(), 0.0, 0.0), y_image(tilt, box.length.y(), 0.0),
+      z_image(0.0, 0.0, box.length.z());
+  bin_entries_.clear();
   bin_cell_.resize(n);
-  bin_start_.assign(cell_count + 1, 0);
-  bin_centre_.resize(n);
   for (int b = 0; b < n; ++b) {
     Vec3 x = bodies.position[b];
     if (box.periodic[1]) {
@@ -68,88 +64,126 @@ void ContactList::bin_pairs(const SystemState& state, const Eigen::Vector3i& cel
     for (int a : {0, 2})
       if (box.periodic[a]) x(a) -= std::floor((x(a) - box.lo(a)) * inverse(a)) * box.length(a);
     Eigen::Vector3i c;
-    for (int a = 0; a < 3; ++a)
-      c(a) = std::clamp(static_cast<int>(std::floor((x(a) - box.lo(a)) * inverse(a) * cells(a))), 0, cells(a) - 1);
+    for (int a = 0; a < 3; ++a) c(a) = std::clamp(cell_of(x(a), a), 0, cells(a) - 1);
     bin_cell_[b] = index(c.x(), c.y(), c.z());
-    bin_centre_[b] = x;
-    ++bin_start_[bin_cell_[b] + 1];
-  }
-  for (int c = 0; c < cell_count; ++c) bin_start_[c + 1] += bin_start_[c];
-  // Slots in cell order (ascending slot within a cell), their centres and bounding radii.
-  bin_slot_.resize(n);
-  bin_x_.resize(n);
-  bin_radius_.resize(n);
-  bin_owned_.resize(n);
-  {
-    std::vector<int> cursor(bin_start_.begin(), bin_start_.end() - 1);
-    for (int b = 0; b < n; ++b) {
-      const int k = cursor[bin_cell_[b]]++;
-      bin_slot_[k] = b;
-      bin_x_[k] = bin_centre_[b];
-      bin_radius_[k] = state.shapes[bodies.shape[b]].bounding_radius;
-      bin_owned_[k] = owned ? (*owned)[b] : 1;
-    }
-  }
-  auto add = [&](int ki, int kj) {
-    int i = bin_slot_[ki], j = bin_slot_[kj];
-    if (bodies.id[i] > bodies.id[j]) std::swap(i, j);  // i: the smaller id (see the header)
-    const Shape& si = state.shapes[bodies.shape[i]];
-    const Shape& sj = state.shapes[bodies.shape[j]];
-    body_pairs.push_back({i, j, effective_mass(si.mass(), sj.mass())});
-  };
-  auto within = [&](int ki, int kj, const Vec3& shift) {
-    const Vec3 d = bin_x_[ki] - bin_x_[kj] - shift;
-    const double cut = bin_radius_[ki] + bin_radius_[kj] + skin_;
-    return d.squaredNorm() < cut * cut && (bin_owned_[ki] || bin_owned_[kj]);
-  };
-  const Vec3 x_image(box.length.x(), 0.0, 0.0), y_image(tilt, box.length.y(), 0.0),
-      z_image(0.0, 0.0, box.length.z());
-  // Cell index `c` along `axis` brought into the box (c changes) and the box lengths that took
-  // (-1, 0 or 1; the stencil never reaches further); false past a wall.
-  auto into_box = [&](int axis, int& c, int& wraps) {
-    wraps = 0;
-    if (c >= 0 && c < cells(axis)) return true;
-    if (!box.periodic[axis]) return false;
-    wraps = c < 0 ? -1 : 1;
-    c -= wraps * cells(axis);
-    return true;
-  };
-  for (int cz = 0; cz < cells.z(); ++cz)
-    for (int cy = 0; cy < cells.y(); ++cy)
-      for (int cx = 0; cx < cells.x(); ++cx) {
-        const int c = index(cx, cy, cz);
-        const int c_begin = bin_start_[c], c_end = bin_start_[c + 1];
-        if (c_begin == c_end) continue;
-        for (int ki = c_begin; ki < c_end; ++ki)
-          for (int kj = ki + 1; kj < c_end; ++kj)
-            if (within(ki, kj, Vec3::Zero())) add(ki, kj);
-        for (int dz = -1; dz <= 1; ++dz) {
-          int z = cz + dz, wz;
-          if (!into_box(2, z, wz)) continue;
-          for (int dy = -1; dy <= 1; ++dy) {
-            int y = cy + dy, wy;
-            if (!into_box(1, y, wy)) continue;
-            // Only a y wrap shifts the image by the tilt: that row's x offsets follow it. The
-            // image of a centre in cell x + dx lies t = wy tilt / (cell width) cells further,
-            // and within a cell of cx when dx is within one of -t.
-            const double t = -wy * tilt * cells.x() * inverse.x();
-            const int dx_lo = wy == 0 ? -1 : static_cast<int>(std::floor(t)) - 1;
-            const int dx_hi = wy == 0 ? 1 : static_cast<int>(std::ceil(t)) + 1;
-            for (int dx = dx_lo; dx <= dx_hi; ++dx) {
-              int x = cx + dx, wx;
-              if (!into_box(0, x, wx)) continue;
-              const int other = index(x, y, z);
-              if (other <= c) continue;  // the lower cell of the two visits the pair
-              const int o_begin = bin_start_[other], o_end = bin_start_[other + 1];
-              if (o_begin == o_end) continue;
-              const Vec3 shift = wx * x_image + wy * y_image + wz * z_image;
-              for (int ki = c_begin; ki < c_end; ++ki)
-                for (int kj = o_begin; kj < o_end; ++kj)
-                  if (within(ki, kj, shift)) add(ki, kj);
-            }
-          }
+    bin_entries_.push_back({x, bin_cell_[b], b, true});
+    // The images in the layer: across an axis from its outer cells; across y, where the tilt
+    // puts them along x (one or two of the three x images of the shifted centre).
+    auto step = [&](int a) { return !box.periodic[a] ? 0 : c(a) == 0 ? 1 : c(a) == cells(a) - 1 ? -1 : 0; };
+    const int step_x = step(0), step_y = step(1), step_z = step(2);
+    for (const int wz : {0, 1}) {
+      if (wz == 1 && step_z == 0) break;
+      for (const int wy : {0, 1}) {
+        if (wy == 1 && step_y == 0) break;
+        const int sz = wz * step_z, sy = wy * step_y;
+        const Vec3 across = x + static_cast<double>(sy) * y_image + static_cast<double>(sz) * z_image;
+        const int cy = c.y() + sy * cells.y(), cz = c.z() + sz * cells.z();
+        if (sy == 0) {
+          if (sz != 0) bin_entries_.push_back({across, index(c.x(), cy, cz), b, false});
+          if (step_x != 0)
+            bin_entries_.push_back({across + static_cast<double>(step_x) * x_image,
+                                    index(c.x() + step_x * cells.x(), cy, cz), b, false});
+          continue;
+        }
+        for (const int wx : {-1, 0, 1}) {
+          if (wx != 0 && !box.periodic[0]) continue;
+          const Vec3 image = across + static_cast<double>(wx) * x_image;
+          const int cx = cell_of(image.x(), 0);
+          if (cx >= -1 && cx <= cells.x()) bin_entries_.push_back({image, index(cx, cy, cz), b, false});
         }
       }
+    }
+  }
+  // The entries in cell order (a counting sort), as columns.
+  const std::size_t m = bin_entries_.size();
+  bin_start_.assign(wide_count + 1, 0);
+  for (const BinEntry& e : bin_entries_) ++bin_start_[e.cell + 1];
+  for (int c = 0; c < wide_count; ++c) bin_start_[c + 1] += bin_start_[c];
+  for (auto* v : {&bin_x_, &bin_y_, &bin_z_, &bin_radius_}) v->resize(m + 8);
+  bin_id_.resize(m + 8), bin_owned_.resize(m + 8), bin_slot_.resize(m + 8), bin_home_.resize(n);
+  bin_hits_.resize(m + 72);  // (a body's hits, and a word of eight per row written whole)
+  {
+    std::vector<int> cursor(bin_start_.begin(), bin_start_.end() - 1);
+    for (const BinEntry& e : bin_entries_) {
+      const int k = cursor[e.cell]++;
+      bin_x_[k] = e.centre.x(), bin_y_[k] = e.centre.y(), bin_z_[k] = e.centre.z();
+      bin_radius_[k] = state.shapes[bodies.shape[e.slot]].bounding_radius;
+      bin_id_[k] = bodies.id[e.slot];
+      bin_owned_[k] = owned ? (*owned)[e.slot] : 1;
+      bin_slot_[k] = e.slot;
+      if (e.home) bin_home_[e.slot] = k;
+    }
+  }
+  // Eight entries past the last, too far to pass: a row is read in whole words of eight.
+  for (std::size_t k = m; k < m + 8; ++k) {
+    bin_x_[k] = bin_y_[k] = bin_z_[k] = sphere_group_far, bin_radius_[k] = 0.0;
+    bin_id_[k] = std::numeric_limits<std::int64_t>::min(), bin_owned_[k] = 0, bin_slot_[k] = 0;
+  }
+  const double *__restrict ex = bin_x_.data(), *__restrict ey = bin_y_.data(), *__restrict ez = bin_z_.data(),
+               *__restrict er = bin_radius_.data();
+  const std::int64_t *__restrict eid = bin_id_.data(), *__restrict eowned = bin_owned_.data();
+  int* __restrict hits = bin_hits_.data();
+  for (int b = 0; b < n; ++b) {
+    const int c = bin_cell_[b], k = bin_home_[b];  // the body's entry: its reduced centre
+    const double xi = ex[k], yi = ey[k], zi = ez[k], ri = er[k];
+    const std::int64_t id = eid[k], mine = eowned[k];
+    int found = 0;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy) {
+        // The row's three cells, row - 1 to row + 1, by words of eight entries (a row holds a
+        // few: mostly one word, so that the loop's exit is predicted), the lanes past its end
+        // masked.
+        const int row = c + (dz * wide_y + dy) * wide_x, end = bin_start_[row + 2];
+        for (int e0 = bin_start_[row - 1]; e0 < end; e0 += 8) {
+#ifdef __AVX512F__
+          // (The compiler made the lanes' loop eight scalar ones.)
+          const int left = end - e0;
+          const __mmask8 valid = left >= 8 ? 0xff : static_cast<__mmask8>((1u << left) - 1u);
+          const __m512d dx = _mm512_sub_pd(_mm512_set1_pd(xi), _mm512_loadu_pd(ex + e0));
+          const __m512d dy = _mm512_sub_pd(_mm512_set1_pd(yi), _mm512_loadu_pd(ey + e0));
+          const __m512d dz = _mm512_sub_pd(_mm512_set1_pd(zi), _mm512_loadu_pd(ez + e0));
+          const __m512d d2 =
+              _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+          const __m512d cut =
+              _mm512_add_pd(_mm512_add_pd(_mm512_set1_pd(ri), _mm512_loadu_pd(er + e0)), _mm512_set1_pd(skin_));
+          const __m512i partner = _mm512_loadu_si512(eid + e0);
+          __mmask8 pass = _mm512_mask_cmp_pd_mask(valid, d2, _mm512_mul_pd(cut, cut), _CMP_LT_OQ);
+          pass = _mm512_mask_cmpgt_epi64_mask(pass, partner, _mm512_set1_epi64(id));
+          if (!mine) {
+            const __m512i theirs = _mm512_loadu_si512(eowned + e0);
+            pass = _mm512_mask_test_epi64_mask(pass, theirs, theirs);
+          }
+          const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(e0), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+          _mm256_storeu_si256(reinterpret_cast<__m256i*>(hits + found), _mm256_maskz_compress_epi32(pass, index));
+          found += __builtin_popcount(pass);
+#else
+          std::int64_t pass[8];
+          for (int l = 0; l < 8; ++l) {
+            const int e = e0 + l;
+            const double dx = xi - ex[e], dy = yi - ey[e], dz = zi - ez[e];
+            const double d2 = (dx * dx + dy * dy) + dz * dz, cut = ri + er[e] + skin_;
+            pass[l] = (d2 < cut * cut) & (eid[e] > id) & ((mine | eowned[e]) != 0) & (e < end);
+          }
+          for (int l = 0; l < 8; ++l) {  // branch-free compaction
+            hits[found] = e0 + l;
+            found += static_cast<int>(pass[l]);
+          }
+#endif
+        }
+      }
+    for (int h = 1; h < found; ++h) {  // the partners by id (a few: insertion)
+      const int e = hits[h];
+      int g = h;
+      for (; g > 0 && eid[hits[g - 1]] > eid[e]; --g) hits[g] = hits[g - 1];
+      hits[g] = e;
+    }
+    for (int h = 0; h < found; ++h) {
+      const int j = bin_slot_[hits[h]];
+      const double m_eff = effective_mass(state.shapes[bodies.shape[b]].mass(), state.shapes[bodies.shape[j]].mass());
+      body_pairs.push_back({b, j, m_eff});
+    }
+  }
+  return std::is_sorted(bodies.id.begin(), bodies.id.end());
 }
 
 void ContactList::build_body_pairs(const SystemState& state, const std::vector<char>* owned) {
@@ -183,7 +217,7 @@ void ContactList::build_body_pairs(const SystemState& state, const std::vector<c
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j) consider(static_cast<int>(i), static_cast<int>(j));
   } else {
-    bin_pairs(state, cells, owned);
+    if (bin_pairs(state, cells, owned)) return;  // (already in key order)
   }
   sort_body_pairs(bodies);
 }
@@ -202,6 +236,21 @@ void ContactList::sort_body_pairs(const Bodies& bodies) {
     for (std::size_t b = 0; b < n; ++b) sort_slots_[b] = static_cast<int>(b);
     std::sort(sort_slots_.begin(), sort_slots_.end(), [&](int a, int b) { return id[a] < id[b]; });
     for (std::size_t r = 0; r < n; ++r) sort_rank_[sort_slots_[r]] = static_cast<int>(r);
+  }
+  // (Already grouped by id_i in order, as the cell path's pairs in the serial engine: then only
+  // each body's partners are sorted, in place.)
+  bool grouped = true;
+  for (std::size_t k = 1; k < body_pairs.size() && grouped; ++k)
+    grouped = sort_rank_[body_pairs[k - 1].i] <= sort_rank_[body_pairs[k].i];
+  if (grouped) {
+    for (std::size_t k = 1; k < body_pairs.size(); ++k) {
+      const BodyPair p = body_pairs[k];
+      std::size_t m = k;
+      for (; m > 0 && body_pairs[m - 1].i == p.i && id[body_pairs[m - 1].j] > id[p.j]; --m)
+        body_pairs[m] = body_pairs[m - 1];
+      body_pairs[m] = p;
+    }
+    return;
   }
   sort_start_.assign(n + 1, 0);
   for (const BodyPair& p : body_pairs) ++sort_start_[sort_rank_[p.i] + 1];
@@ -223,16 +272,34 @@ void ContactList::sort_body_pairs(const Bodies& bodies) {
 }
 
 void ContactList::build(const SystemState& state, const SphereFrames& frames, std::int64_t previous_evaluation) {
-  // Springs of the pairs touching now, by identity, to carry over.
-  build(state, frames, touching_springs(state, frames, previous_evaluation), previous_evaluation, nullptr);
+  // The springs of the pairs touching now, by identity, to carry over: taken from this list
+  // (touching_springs' entries, without a branch per candidate), into a buffer kept between
+  // builds, as every buffer of a build is (fresh memory is a page fault per page, which cost a
+  // sheared sphere flow's builds more than their work).
+  carried_.resize(sphere_a.size());
+  std::size_t kept = 0;
+  for (std::size_t c = 0; c < sphere_a.size(); ++c) {
+    const BodyPair& bp = body_pairs[pair_of[c]];
+    carried_[kept] = {{state.bodies.id[bp.i], state.bodies.id[bp.j], frames.sphere_in_shape[sphere_a[c]],
+                       frames.sphere_in_shape[sphere_b[c]]},
+                      spring[c]};
+    kept += last_touch[c] == previous_evaluation;
+  }
+  carried_.resize(kept);
+  build_carrying(state, frames, previous_evaluation, nullptr);
 }
 
-void ContactList::build(const SystemState& state, const SphereFrames& frames, std::vector<ContactSpring> springs,
+void ContactList::build(const SystemState& state, const SphereFrames& frames, const std::vector<ContactSpring>& springs,
                         std::int64_t carried_touch, const std::vector<char>* owned) {
+  carried_.clear();
+  for (const ContactSpring& c : springs) carried_.push_back({{c.body_i, c.body_j, c.sphere_i, c.sphere_j}, c.spring});
+  build_carrying(state, frames, carried_touch, owned);
+}
+
+void ContactList::build_carrying(const SystemState& state, const SphereFrames& frames, std::int64_t carried_touch,
+                                 const std::vector<char>* owned) {
   const Bodies& bodies = state.bodies;
-  std::vector<std::pair<SpringKey, Vec3>> carried;
-  carried.reserve(springs.size());
-  for (const ContactSpring& c : springs) carried.push_back({{c.body_i, c.body_j, c.sphere_i, c.sphere_j}, c.spring});
+  std::vector<std::pair<SpringKey, Vec3>>& carried = carried_;
   const auto key_before = [](const auto& a, const auto& b) { return a.first < b.first; };
   if (!std::is_sorted(carried.begin(), carried.end(), key_before)) std::sort(carried.begin(), carried.end(), key_before);
   carried.erase(std::unique(carried.begin(), carried.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
@@ -403,7 +470,8 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
   }
   spring.assign(sphere_a.size(), Vec3::Zero());
   last_touch.assign(sphere_a.size(), -1);
-  std::vector<char> named(frames.offset.size(), 0);  // a mark per sphere, then in order: no sort
+  std::vector<char>& named = named_;  // a mark per sphere, then in order: no sort
+  named.assign(frames.offset.size(), 0);
   for (std::size_t c = 0; c < sphere_a.size(); ++c) named[sphere_a[c]] = named[sphere_b[c]] = 1;
   listed_spheres.clear();
   for (std::size_t k = 0; k < named.size(); ++k)

@@ -28,6 +28,7 @@
 /// slot); the other bodies are ghosts, present only as partners (src/parallel/).
 #include <cstdint>
 #include <numbers>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -139,7 +140,7 @@ class ContactList {
   /// null) and installs `carried` (touching springs keyed by ids, any order) as having touched
   /// at `carried_touch`. Every carried spring of a pair in scope must find its candidate (else
   /// the skin criterion failed: an error); springs of pairs out of scope are dropped.
-  void build(const SystemState& state, const SphereFrames& frames, std::vector<ContactSpring> carried,
+  void build(const SystemState& state, const SphereFrames& frames, const std::vector<ContactSpring>& carried,
              std::int64_t carried_touch, const std::vector<char>* owned);
 
   bool needs_rebuild(const SystemState& state) const;
@@ -183,8 +184,19 @@ class ContactList {
                        const std::vector<ContactSpring>& springs, std::int64_t step);
 
  private:
+  /// Key of a sphere pair by global identities, for carrying springs across rebuilds.
+  struct SpringKey {
+    std::int64_t body_i, body_j;
+    std::int32_t sphere_i, sphere_j;
+    auto tie() const { return std::tie(body_i, body_j, sphere_i, sphere_j); }
+    bool operator<(const SpringKey& o) const { return tie() < o.tie(); }
+    bool operator==(const SpringKey& o) const { return tie() == o.tie(); }
+  };
   void build_body_pairs(const SystemState& state, const std::vector<char>* owned);
-  void bin_pairs(const SystemState& state, const Eigen::Vector3i& cells, const std::vector<char>* owned);
+  bool bin_pairs(const SystemState& state, const Eigen::Vector3i& cells, const std::vector<char>* owned);
+  /// Both levels, carrying the springs in carried_ (keyed by ids, any order).
+  void build_carrying(const SystemState& state, const SphereFrames& frames, std::int64_t carried_touch,
+                      const std::vector<char>* owned);
   void sort_body_pairs(const Bodies& bodies);
   double skin_;
   std::int64_t builds_ = 0;
@@ -196,12 +208,22 @@ class ContactList {
   // Centred spheres' two largest moves since the build (first + second), bounded between
   // measurements: a cache of needs_rebuild, which measures when the bound is not enough.
   mutable MoveBound moves_{2.0};
-  // Scratch of bin_pairs, kept between builds (no allocation per build).
-  std::vector<int> bin_cell_, bin_start_, bin_slot_;
-  std::vector<Vec3> bin_centre_, bin_x_;
-  std::vector<double> bin_radius_;
-  std::vector<char> bin_owned_;
+  // Scratch of bin_pairs, kept between builds (no allocation per build): the centres and their
+  // images in the layer, in cell order as columns (centre, bounding radius, id, owned, slot);
+  // each body's cell and own entry; a body's hits.
+  struct BinEntry {
+    Vec3 centre;
+    int cell, slot;
+    bool home;  ///< the body's own reduced centre, not an image
+  };
+  std::vector<BinEntry> bin_entries_;
+  std::vector<int> bin_cell_, bin_home_, bin_start_, bin_slot_, bin_hits_;
+  std::vector<double> bin_x_, bin_y_, bin_z_, bin_radius_;
+  std::vector<std::int64_t> bin_id_, bin_owned_;
   std::vector<int> sort_rank_, sort_slots_, sort_start_;
+  // Scratch of build: the springs to carry (by key), the spheres named by the list.
+  std::vector<std::pair<SpringKey, Vec3>> carried_;
+  std::vector<char> named_;
   std::vector<BodyPair> sort_pairs_;
   // Scratch of the sphere level: the culls' verdicts, each body's kept spheres (global indices)
   // and body j's kept spheres as columns (x - d, y - d, z - d, r) for the pair test.

@@ -423,7 +423,8 @@ void DistributedSimulation::step(bool measure) {
   if (vote_by_refresh) global_largest = std::max(local_largest, neighbours_largest);
   counters_.pack_seconds += seconds_since(mark);
   if (2.0 * global_largest + box_change > settings_.skin) {
-    std::vector<ContactSpring> carried = list_.touching_springs(state_, frames_, state_.step);
+    std::vector<ContactSpring>& carried = carried_springs_;  // (kept: no fresh pages a rebuild)
+    list_.touching_springs(state_, frames_, state_.step, carried, true);
     forced_.all = true;  // (migration and the new ghosts move bodies between slots)
     migrate(carried);
     select_ghosts();
@@ -431,7 +432,7 @@ void DistributedSimulation::step(bool measure) {
     frames_.layout(state_);
     frames_.update(state_);                                          // 5 (all, new layout)
     counters_.frames_seconds += seconds_since(mark);
-    list_.build(state_, frames_, std::move(carried), state_.step, &owned_mask_);
+    list_.build(state_, frames_, carried, state_.step, &owned_mask_);
     mark_built();
     counters_.build_seconds += seconds_since(mark);
     ++counters_.rebuilds;

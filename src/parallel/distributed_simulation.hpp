@@ -172,6 +172,7 @@ class DistributedSimulation : public Engine {
   SystemState state_;     ///< owned [0, owned_), ghosts after; history fields stay empty
   std::size_t owned_ = 0;
   std::vector<char> owned_mask_;                 ///< per slot
+  std::vector<ContactSpring> carried_springs_;   ///< a rebuild's springs to carry (a buffer kept between rebuilds)
   SlotLists send_slots_;                         ///< per neighbour: owned slots it holds as ghosts
   std::vector<std::size_t> receive_first_;       ///< per neighbour: first ghost slot (size n + 1)
   SlotLists receive_slots_;                      ///< per neighbour: its ghost slots, in order
