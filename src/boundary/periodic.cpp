@@ -55,11 +55,12 @@ bool wrap_bodies(const Box& box, Bodies& bodies, std::size_t begin, std::size_t 
 
 bool wrap_into_box(const Box& box, Bodies& bodies, std::size_t count) {
   const std::size_t n = count < bodies.size() ? count : bodies.size();
-  // Almost every body is inside: blocks of eight bodies (24 doubles of the flat array) are
-  // first tested at once against the box's bounds repeated eight times (minus and plus infinity
+  // Almost every body is inside: blocks of 64 bodies (192 doubles of the flat array) are
+  // first tested at once against the box's bounds repeated 64 times (minus and plus infinity
   // along an axis that is not periodic), by whole vectors, and only a block with a body outside
-  // is visited body by body.
-  constexpr std::size_t group = 8, width = 3 * group;
+  // is visited body by body. (Blocks of eight spent most of their time in each block's
+  // reduction of its verdicts to one branch: 1.1 us for 2048 bodies.)
+  constexpr std::size_t group = 64, width = 3 * group;
   alignas(64) double lower[width], upper[width];
   for (std::size_t k = 0; k < width; ++k) {
     const int a = static_cast<int>(k % 3);
