@@ -517,13 +517,14 @@ void ContactList::build_carrying(const SystemState& state, const SphereFrames& f
   built_orientation_ = bodies.orientation;
   for (std::size_t b = 0; b < bodies.size(); ++b) built_unwrapped_[b] = unwrapped_position(state.box, bodies, b);
   built_length_ = state.box.length;
-  built_tilt_ = state.box.tilt_xy;
+  built_tilt_ = noted_tilt_ = state.box.tilt_xy;
+  built_centre_y_ = state.box.lo.y() + 0.5 * state.box.length.y();
   moves_.forget();
   ++builds_;
 }
 
 std::pair<double, double> largest_two_centre_moves(const Box& box, const Bodies& bodies, const std::vector<Vec3>& built_at,
-                                                   std::size_t count) {
+                                                   std::size_t count, double strain, double centre_y) {
   constexpr std::size_t width = 8;
   double top[width] = {}, next[width] = {};
   const double* x = bodies.position.data()->data();
@@ -534,7 +535,8 @@ std::pair<double, double> largest_two_centre_moves(const Box& box, const Bodies&
     const double ux = x[3 * b] + (image[3 * b] * lx + image[3 * b + 1] * tilt);
     const double uy = x[3 * b + 1] + image[3 * b + 1] * ly;
     const double uz = x[3 * b + 2] + image[3 * b + 2] * lz;
-    const double dx = ux - built[3 * b], dy = uy - built[3 * b + 1], dz = uz - built[3 * b + 2];
+    const double dx = (ux - built[3 * b]) - strain * (built[3 * b + 1] - centre_y);
+    const double dy = uy - built[3 * b + 1], dz = uz - built[3 * b + 2];
     return dx * dx + dy * dy + dz * dz;
   };
   const auto keep = [](double& first, double& second, double d) {
@@ -558,11 +560,37 @@ bool ContactList::needs_rebuild(const SystemState& state) const {
   const double box_change = (state.box.length - built_length_).cwiseAbs().maxCoeff() +
                             std::abs(state.box.tilt_xy - built_tilt_);
   const Box at_build = box_at_built_tilt(state.box, built_tilt_);
+  const bool lengths_unchanged = state.box.length == built_length_;
+  if (all_orientation_free(state.shapes) && lengths_unchanged) {
+    // In a box of unchanged lengths, sheared or not: the moves less the affine ones of the
+    // shear, so that a homogeneous flow does not rebuild the list by itself. With u a body's
+    // centre unwrapped at the current tilt (continuous across y), B its value at the build, the
+    // strain e = (tilt - built tilt) / Ly and c the box's centre along y, take
+    // N = u - B - e (B_y - c) x. A pair's separation (i to an image of j, the same lattice
+    // vector since the build) changes by N_i - N_j + e s_y x, s its separation at the build, and
+    // |s_y| <= |s_y now| + |N_i| + |N_j| (the affine moves are along x): a pair not listed
+    // (|s| > r_i + r_j + skin at the build) that touches now (|s| < r_i + r_j <= 2 R) has
+    // (1 + |e|)(|N_i| + |N_j|) + 2 |e| R > skin. Without a tilt's change, e = 0 and N is the
+    // plain move. Between measurements, a drift and a tilt's change add to a body's N at most
+    // its coordinate move (MoveBound::add_drift) and 1.5 |tilt change| (add_shear: the
+    // change is (image.y - built image.y) dtilt - dtilt (B_y - c) / Ly, each body within half
+    // the box of c at the build and never a box length from it in y while the list holds).
+    // (Measured only when the bound since the last measurement could reach the limit.)
+    if (noted_tilt_ != state.box.tilt_xy) moves_.forget();  // (a tilt not noted: measure)
+    double largest_radius = 0.0;
+    for (const Shape& shape : state.shapes) largest_radius = std::max(largest_radius, shape.bounding_radius);
+    const double shift = state.box.tilt_xy - built_tilt_, strain = shift / state.box.length.y();
+    const double limit = (skin_ - 2.0 * std::abs(strain) * largest_radius) / (1.0 + std::abs(strain));
+    const double moves = moves_.bound_or_measure(true, limit, [&] {
+      const auto [first, second] =
+          largest_two_centre_moves(state.box, bodies, built_unwrapped_, bodies.size(), strain, built_centre_y_);
+      return first + second;
+    });
+    return moves > limit;
+  }
   if (all_orientation_free(state.shapes)) {
-    // (Measured only when the bound since the last measurement could reach the skin; in a box
-    // whose lengths changed, every step.)
+    // (In a box whose lengths changed: measured every step, at the build's tilt.)
     // (The limit leaves room for the box's change, which the test adds.)
-    const bool lengths_unchanged = state.box.length == built_length_;
     const double moves = moves_.bound_or_measure(lengths_unchanged, skin_ - box_change, [&] {
       const auto [first, second] = largest_two_centre_moves(at_build, bodies, built_unwrapped_, bodies.size());
       return first + second;

@@ -55,9 +55,11 @@ inline double move_bound(const Shape& shape, double centre_move, const Quat& ori
 /// unwrapped positions `built_at`, for centred spheres (their bound is the centre's move): the
 /// roots of the two largest squared moves. Eight lanes each keep their two largest, branch-free,
 /// so that the loop runs by whole vectors; the two largest of the sixteen are those of all.
-/// unwrapped_position's arithmetic, on the flat arrays.
+/// unwrapped_position's arithmetic, on the flat arrays. With `strain`, each move less the
+/// affine one of a homogeneous shear, strain (built_at.y - centre_y) along x (ContactList's
+/// sheared rebuild test).
 std::pair<double, double> largest_two_centre_moves(const Box& box, const Bodies& bodies, const std::vector<Vec3>& built_at,
-                                                   std::size_t count);
+                                                   std::size_t count, double strain = 0.0, double centre_y = 0.0);
 
 /// The largest |coordinate| of a point in the box (its rounding scale, for MoveBound).
 inline double coordinate_scale(const Box& box) {
@@ -105,6 +107,9 @@ class MoveBound {
   void note_wrap(bool crossed_y, double tilt, double built_tilt) {
     if (crossed_y && tilt != built_tilt) forget();
   }
+  /// A change of the tilt by `tilt_change`, where the moves are taken less the shear's affine
+  /// ones (ContactList::needs_rebuild): it changes a body's by at most 1.5 |tilt_change|.
+  void add_shear(double tilt_change) { growth_ += 1.5 * std::abs(tilt_change); }
   /// What a rebuild test compares with its limit: the bound when skip(limit) allows it in a box
   /// of unchanged lengths, else `measure()`, remembered as the new base (forgotten in a box whose
   /// lengths changed, where the measurement carries the box's own change).
@@ -151,7 +156,13 @@ class ContactList {
   }
   void forget_moves() { moves_.forget(); }
   /// After a wrap: whether a body crossed y (wrap_into_box; MoveBound::note_wrap).
-  void note_wrap(bool crossed_y, const Box& box) { moves_.note_wrap(crossed_y, box.tilt_xy, built_tilt_); }
+  /// After the tilt's change and the wrap: whether a body crossed y (wrap_into_box;
+  /// MoveBound::note_wrap), and the tilt's change since the last note (MoveBound::add_shear).
+  void note_wrap(bool crossed_y, const Box& box) {
+    moves_.note_wrap(crossed_y, box.tilt_xy, built_tilt_);
+    moves_.add_shear(box.tilt_xy - noted_tilt_);
+    noted_tilt_ = box.tilt_xy;
+  }
 
   /// Largest periodic reach the list needs: half the box must exceed it (checked at start-up).
   double required_reach(const SystemState& state) const;
@@ -204,6 +215,8 @@ class ContactList {
   std::vector<Quat> built_orientation_;
   Vec3 built_length_ = Vec3::Zero();
   double built_tilt_ = 0.0;
+  double built_centre_y_ = 0.0;  ///< the box's centre along y at the build (the affine moves')
+  double noted_tilt_ = 0.0;      ///< the tilt at the last note_wrap (or build)
   bool binned_ = false;
   // Centred spheres' two largest moves since the build (first + second), bounded between
   // measurements: a cache of needs_rebuild, which measures when the bound is not enough.

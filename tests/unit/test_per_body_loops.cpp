@@ -8,7 +8,9 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <cstdio>
 #include <random>
+#include <set>
 
 #include "boundary/periodic.hpp"
 #include "dynamics/force_pass.hpp"
@@ -330,15 +332,19 @@ TEST(PerBodyLoops, TheListMeasuresMovesAfterItForgetsThem) {
   EXPECT_TRUE(list.needs_rebuild(s));
 }
 
-TEST(PerBodyLoops, ACrossingOfYAtAChangedTiltIsMeasuredNotBounded) {
-  // In a sheared box the moves are unwrapped at the build's tilt, where a body's crossing of y
-  // at another tilt moves it by the tilt's change: the list must measure after it, not trust the
-  // drift bound. Body 0 sits just below the top of the box and drifts across it after the tilt
-  // has changed by 0.6 skin: measured, its move (0.6 skin) plus the box's change exceeds the
-  // skin; the bound (a drift of 2e-9) would not.
+TEST(PerBodyLoops, ATiltsChangeIsBoundedAcrossACrossingOfY) {
+  // In a sheared box the rebuild test takes the moves less the shear's affine ones, unwrapped at
+  // the current tilt, where a body's crossing of y moves nothing; the tilt's change itself moves
+  // a pair across y by up to itself (MoveBound::add_shear, 1.5 per body). Resting bodies, body 0
+  // just below the top of the box, drifting across it after the tilt has changed by 0.6 skin:
+  // no pair can have closed by more than 0.6 skin, and the list holds, the crossing noted or
+  // not. After another 0.6 skin of tilt (1.2 skin), pairs across y may have closed by more than
+  // the skin: it rebuilds, whether the change was noted (the bound grows by it) or not (the test
+  // then measures).
   const double skin = 0.1;
   for (const bool noted : {true, false}) {
     SystemState s = random_spheres(100, 1, 12.0, 5);
+    for (Vec3& v : s.bodies.velocity) v.setZero();
     s.box.tilt_xy_rate = 1.0;
     s.bodies.position[0].y() = s.box.lo.y() + s.box.length.y() - 1e-9;
     SphereFrames frames = frames_of(s);
@@ -352,7 +358,100 @@ TEST(PerBodyLoops, ACrossingOfYAtAChangedTiltIsMeasuredNotBounded) {
     ASSERT_TRUE(crossed);
     ASSERT_EQ(s.bodies.image[0].y(), 1);
     if (noted) list.note_wrap(crossed, s.box);
-    EXPECT_EQ(list.needs_rebuild(s), noted) << (noted ? "the crossing was noted" : "the bound alone says no");
+    EXPECT_FALSE(list.needs_rebuild(s)) << (noted ? "noted" : "not noted");
+    s.box.tilt_xy += 0.6 * skin;
+    list.note_drift(0.0, s.box);
+    if (noted) list.note_wrap(false, s.box);
+    EXPECT_TRUE(list.needs_rebuild(s)) << (noted ? "noted" : "not noted");
+  }
+}
+
+TEST(PerBodyLoops, APairClosedByTheShearAloneIsRebuiltForInTime) {
+  // Two spheres of radius 0.5 that move with the shear's affine flow exactly (their moves less
+  // the affine ones are zero), one 0.9 above the other and just beyond the list's reach
+  // (1 + skin 0.1) behind it along x, so that the flow closes them at 0.9 of the strain: the
+  // test's strain term 2 |e| R must ask for a rebuild before they touch (at a strain of 0.11;
+  // it asks at 0.1).
+  SystemState s = random_spheres(2, 1, 12.0, 7);
+  const double rate = 1.0, dt = 1e-3, centre_y = 6.0, gap_x = std::sqrt(1.1 * 1.1 - 0.9 * 0.9) + 1e-3;
+  s.box.tilt_xy_rate = rate * s.box.length.y();
+  s.bodies.position[0] = Vec3(6.0, 6.0, 6.0);
+  s.bodies.position[1] = Vec3(6.0 - gap_x, 6.9, 6.0);
+  for (std::size_t b = 0; b < 2; ++b) s.bodies.velocity[b] = Vec3(rate * (s.bodies.position[b].y() - centre_y), 0.0, 0.0);
+  SphereFrames frames = frames_of(s);
+  ContactList list(0.1);
+  list.build(s, frames, -1);
+  ASSERT_TRUE(list.sphere_a.empty());
+  int rebuilt_at = -1;
+  for (int k = 1; k <= 200 && rebuilt_at < 0; ++k) {
+    s.box.tilt_xy += s.box.tilt_xy_rate * dt;
+    for (std::size_t b = 0; b < 2; ++b) s.bodies.position[b] += dt * s.bodies.velocity[b];
+    list.note_drift(dt * rate * 0.9, s.box);
+    list.note_wrap(wrap_into_box(s.box, s.bodies), s.box);
+    if (list.needs_rebuild(s)) {
+      rebuilt_at = k;
+      break;
+    }
+    ASSERT_GE(minimum_image(s.box, s.bodies.position[0] - s.bodies.position[1]).norm(), 1.0)
+        << "touching at step " << k << " with the list kept";
+  }
+  EXPECT_GT(rebuilt_at, 80);   // (the strain term reaches the skin at step 100, less its 1 + |e|)
+  EXPECT_LT(rebuilt_at, 110);  // (they touch at step 111)
+}
+
+TEST(PerBodyLoops, AShearedGasKeepsEveryTouchingPairListedAndRebuildsLessForItsAffineFlow) {
+  // 300 spheres in a box sheared at a strain rate of 0.5 (the tilt rate Ly / 2), their
+  // velocities the affine profile plus a random part: after every step of the run, every pair
+  // that touches (by brute force over the minimum images) is a candidate of the list, bodies
+  // crossing y at changing tilts included. And the affine part of the flow does not rebuild the
+  // list by itself: with the random part ten times smaller, it rebuilds less than a quarter as
+  // often as the two fastest affine moves per step would have it (the strain's own term,
+  // 2 |e| R, reaches the skin of 0.1 after 200 steps).
+  for (const double random_part : {1.0, 0.1}) {
+    // (On a jittered lattice of spacing 16 / 7, as the gas run below: no sphere overlaps at the start.)
+    SystemState start = random_spheres(300, 1, 16.0, 11);
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+    for (std::size_t b = 0; b < start.bodies.size(); ++b) {
+      const Vec3 site(static_cast<double>(b % 7), static_cast<double>(b / 7 % 7), static_cast<double>(b / 49));
+      start.bodies.position[b] = (site + Vec3::Constant(0.5)) * (16.0 / 7.0) + Vec3(jitter(rng), jitter(rng), jitter(rng));
+      start.bodies.position[b].y() += 0.5 * 16.0 / 7.0;  // (a layer across y's boundary; wrapped in)
+    }
+    start.box.tilt_xy_rate = 0.5 * start.box.length.y();
+    const double centre_y = start.box.lo.y() + 0.5 * start.box.length.y();
+    for (std::size_t b = 0; b < start.bodies.size(); ++b) {
+      Vec3& v = start.bodies.velocity[b];
+      v *= random_part;
+      v.x() += 0.5 * (start.bodies.position[b].y() - centre_y);
+    }
+    SimulationSettings settings;
+    settings.dt = 1e-3;
+    settings.skin = 0.1;
+    Simulation sim(start, settings);
+    int crossed = 0, missing = 0;
+    const int steps = 400;
+    for (int k = 0; k < steps; ++k) {
+      const int before = crossings(sim.state().bodies);
+      sim.step();
+      crossed += crossings(sim.state().bodies) != before;
+      std::set<std::pair<int, int>> candidates;
+      const ContactList& list = sim.contact_list();
+      for (const BodyPair& p : list.body_pairs) candidates.insert({std::min(p.i, p.j), std::max(p.i, p.j)});
+      const SystemState& s = sim.state();
+      for (std::size_t i = 0; i < s.bodies.size(); ++i)
+        for (std::size_t j = i + 1; j < s.bodies.size(); ++j)
+          if (minimum_image(s.box, s.bodies.position[i] - s.bodies.position[j]).norm() < 1.0 &&
+              !candidates.count({static_cast<int>(i), static_cast<int>(j)}))
+            ++missing;
+    }
+    EXPECT_EQ(missing, 0) << "random part " << random_part;
+    EXPECT_GT(crossed, random_part > 0.5 ? 5 : 0) << "random part " << random_part;
+    const double affine_move = 0.25 * start.box.length.y() * settings.dt;  // the fastest body's, per step
+    const double naive = steps * 2.0 * affine_move / settings.skin;
+    const double builds = static_cast<double>(sim.list_builds() - 1);
+    if (random_part < 0.5) EXPECT_LT(builds, 0.25 * naive) << builds << " builds";
+    std::printf("random part %.1f: %.0f builds in %d steps (%.0f for the affine moves as moves), %d steps crossing y\n",
+                random_part, builds, steps, naive, crossed);
   }
 }
 
