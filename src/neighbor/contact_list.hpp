@@ -12,7 +12,9 @@
 /// bodies since the build, plus the change of the box lengths and tilt, exceed the skin. A
 /// body's bound is its centre's displacement (unwrapped at the tilt of the build:
 /// box_at_built_tilt) plus, unless it is a centred sphere, its turn's
-/// sweep at its bounding radius R. The culls test another body's sphere (radius r) in this
+/// sweep at its bounding radius R. (For centred spheres in a box of unchanged lengths, the
+/// moves are taken less a shear's affine ones, with a term for the strain instead of the tilt's
+/// change: needs_rebuild.) The culls test another body's sphere (radius r) in this
 /// body's frame, which the turn moves under it by up to (R + r) / R of that sweep where it
 /// would touch: their box margin is the skin times 1 + r / R (until 2026-12-21 it was the skin,
 /// short by r / R of this body's bound, up to 0.7 of it for the s = 6 clumps' central sphere).
@@ -76,9 +78,10 @@ inline double coordinate_scale(const Box& box) {
 /// Safety: skip() answers only after a drift was noted since the last test, and never after
 /// forget(); a caller that moves bodies otherwise (by hand, a box scaling) must forget(). A new
 /// list starts forgotten: its first test measures. A sheared box's tilt may change: the moves
-/// are unwrapped at the tilt of the build (box_at_built_tilt), where only a body's crossing of
-/// y moves them, by the tilt's change since the build; so a crossing at another tilt than the
-/// build's forgets (note_wrap).
+/// are taken less the shear's affine ones, unwrapped at the current tilt, which a tilt's change
+/// moves by at most 1.5 |change| a body (add_shear); a crossing of y at another tilt than the
+/// build's forgets (note_wrap; needed when the moves were unwrapped at the build's tilt, which a
+/// crossing then jumped, and kept: it only makes the test measure).
 ///
 /// Rounding: a drift moves a coordinate x by dt v_k to within half an ulp of x, which
 /// add_drift adds (an ulp of `coordinate_scale`, the largest |x| in the box); a measurement is
