@@ -237,21 +237,6 @@ void ContactList::sort_body_pairs(const Bodies& bodies) {
     std::sort(sort_slots_.begin(), sort_slots_.end(), [&](int a, int b) { return id[a] < id[b]; });
     for (std::size_t r = 0; r < n; ++r) sort_rank_[sort_slots_[r]] = static_cast<int>(r);
   }
-  // (Already grouped by id_i in order, as the cell path's pairs in the serial engine: then only
-  // each body's partners are sorted, in place.)
-  bool grouped = true;
-  for (std::size_t k = 1; k < body_pairs.size() && grouped; ++k)
-    grouped = sort_rank_[body_pairs[k - 1].i] <= sort_rank_[body_pairs[k].i];
-  if (grouped) {
-    for (std::size_t k = 1; k < body_pairs.size(); ++k) {
-      const BodyPair p = body_pairs[k];
-      std::size_t m = k;
-      for (; m > 0 && body_pairs[m - 1].i == p.i && id[body_pairs[m - 1].j] > id[p.j]; --m)
-        body_pairs[m] = body_pairs[m - 1];
-      body_pairs[m] = p;
-    }
-    return;
-  }
   sort_start_.assign(n + 1, 0);
   for (const BodyPair& p : body_pairs) ++sort_start_[sort_rank_[p.i] + 1];
   for (std::size_t r = 0; r < n; ++r) sort_start_[r + 1] += sort_start_[r];
@@ -279,10 +264,7 @@ void ContactList::build(const SystemState& state, const SphereFrames& frames, st
   carried_.resize(sphere_a.size());
   std::size_t kept = 0;
   for (std::size_t c = 0; c < sphere_a.size(); ++c) {
-    const BodyPair& bp = body_pairs[pair_of[c]];
-    carried_[kept] = {{state.bodies.id[bp.i], state.bodies.id[bp.j], frames.sphere_in_shape[sphere_a[c]],
-                       frames.sphere_in_shape[sphere_b[c]]},
-                      spring[c]};
+    carried_[kept] = {key_of(state, frames, c), spring[c]};
     kept += last_touch[c] == previous_evaluation;
   }
   carried_.resize(kept);
@@ -480,15 +462,10 @@ void ContactList::build_carrying(const SystemState& state, const SphereFrames& f
   // spheres are in ascending shape order): one merge walk finds the carried springs. Should a
   // list ever not be in key order, the walk misses some, and a search per candidate decides.
   std::size_t restored = 0;
-  auto key_of = [&](std::size_t c) {
-    const BodyPair& bp = body_pairs[pair_of[c]];
-    return SpringKey{bodies.id[bp.i], bodies.id[bp.j], frames.sphere_in_shape[sphere_a[c]],
-                     frames.sphere_in_shape[sphere_b[c]]};
-  };
   if (!carried.empty()) {
     std::size_t next = 0;
     for (std::size_t c = 0; c < sphere_a.size() && next < carried.size(); ++c) {
-      const SpringKey key = key_of(c);
+      const SpringKey key = key_of(state, frames, c);
       while (next < carried.size() && carried[next].first < key) ++next;
       if (next < carried.size() && carried[next].first == key) {
         spring[c] = carried[next].second;
@@ -500,7 +477,7 @@ void ContactList::build_carrying(const SystemState& state, const SphereFrames& f
   if (restored != wanted) {
     restored = 0;
     for (std::size_t c = 0; c < sphere_a.size() && restored < carried.size(); ++c) {
-      const SpringKey key = key_of(c);
+      const SpringKey key = key_of(state, frames, c);
       auto it = std::lower_bound(carried.begin(), carried.end(), key,
                                  [](const auto& e, const SpringKey& k) { return e.first < k; });
       if (it != carried.end() && it->first == key) {
@@ -557,11 +534,7 @@ std::pair<double, double> largest_two_centre_moves(const Box& box, const Bodies&
 bool ContactList::needs_rebuild(const SystemState& state) const {
   const Bodies& bodies = state.bodies;
   if (built_unwrapped_.size() != bodies.size()) return true;
-  const double box_change = (state.box.length - built_length_).cwiseAbs().maxCoeff() +
-                            std::abs(state.box.tilt_xy - built_tilt_);
-  const Box at_build = box_at_built_tilt(state.box, built_tilt_);
-  const bool lengths_unchanged = state.box.length == built_length_;
-  if (all_orientation_free(state.shapes) && lengths_unchanged) {
+  if (all_orientation_free(state.shapes) && state.box.length == built_length_) {
     // In a box of unchanged lengths, sheared or not: the moves less the affine ones of the
     // shear, so that a homogeneous flow does not rebuild the list by itself. With u a body's
     // centre unwrapped at the current tilt (continuous across y), B its value at the build, the
@@ -588,14 +561,15 @@ bool ContactList::needs_rebuild(const SystemState& state) const {
     });
     return moves > limit;
   }
+  const double box_change = (state.box.length - built_length_).cwiseAbs().maxCoeff() +
+                            std::abs(state.box.tilt_xy - built_tilt_);
+  const Box at_build = box_at_built_tilt(state.box, built_tilt_);
   if (all_orientation_free(state.shapes)) {
-    // (In a box whose lengths changed: measured every step, at the build's tilt.)
-    // (The limit leaves room for the box's change, which the test adds.)
-    const double moves = moves_.bound_or_measure(lengths_unchanged, skin_ - box_change, [&] {
-      const auto [first, second] = largest_two_centre_moves(at_build, bodies, built_unwrapped_, bodies.size());
-      return first + second;
-    });
-    return moves + box_change > skin_;
+    // (In a box whose lengths changed: measured every step, at the build's tilt; the bound,
+    // which the box's own change does not bound, is forgotten.)
+    moves_.forget();
+    const auto [first, second] = largest_two_centre_moves(at_build, bodies, built_unwrapped_, bodies.size());
+    return first + second + box_change > skin_;
   }
   // A pair closes by at most the sum of its two bodies' bounds (move_bound), so the two largest
   // bounds of different bodies decide.
@@ -651,9 +625,7 @@ void ContactList::restore_springs(const SystemState& state, const SphereFrames& 
   std::sort(wanted.begin(), wanted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::size_t found = 0;
   for (std::size_t c = 0; c < sphere_a.size(); ++c) {
-    const BodyPair& bp = body_pairs[pair_of[c]];
-    const SpringKey key{state.bodies.id[bp.i], state.bodies.id[bp.j], frames.sphere_in_shape[sphere_a[c]],
-                        frames.sphere_in_shape[sphere_b[c]]};
+    const SpringKey key = key_of(state, frames, c);
     auto it = std::lower_bound(wanted.begin(), wanted.end(), key,
                                [](const auto& e, const SpringKey& k) { return e.first < k; });
     if (it != wanted.end() && it->first == key) {

@@ -158,7 +158,6 @@ class ContactList {
     moves_.add_drift(largest_coordinate_move, coordinate_scale(box));
   }
   void forget_moves() { moves_.forget(); }
-  /// After a wrap: whether a body crossed y (wrap_into_box; MoveBound::note_wrap).
   /// After the tilt's change and the wrap: whether a body crossed y (wrap_into_box;
   /// MoveBound::note_wrap), and the tilt's change since the last note (MoveBound::add_shear).
   void note_wrap(bool crossed_y, const Box& box) {
@@ -206,6 +205,12 @@ class ContactList {
     bool operator<(const SpringKey& o) const { return tie() < o.tie(); }
     bool operator==(const SpringKey& o) const { return tie() == o.tie(); }
   };
+  /// The key of candidate c (its bodies' ids, its spheres within their shapes).
+  SpringKey key_of(const SystemState& state, const SphereFrames& frames, std::size_t c) const {
+    const BodyPair& bp = body_pairs[pair_of[c]];
+    return {state.bodies.id[bp.i], state.bodies.id[bp.j], frames.sphere_in_shape[sphere_a[c]],
+            frames.sphere_in_shape[sphere_b[c]]};
+  }
   void build_body_pairs(const SystemState& state, const std::vector<char>* owned);
   bool bin_pairs(const SystemState& state, const Eigen::Vector3i& cells, const std::vector<char>* owned);
   /// Both levels, carrying the springs in carried_ (keyed by ids, any order).
