@@ -494,9 +494,9 @@ void ContactList::build_carrying(const SystemState& state, const SphereFrames& f
   built_orientation_ = bodies.orientation;
   for (std::size_t b = 0; b < bodies.size(); ++b) built_unwrapped_[b] = unwrapped_position(state.box, bodies, b);
   built_length_ = state.box.length;
-  built_tilt_ = noted_tilt_ = state.box.tilt_xy;
+  built_tilt_ = state.box.tilt_xy;
   built_centre_y_ = state.box.lo.y() + 0.5 * state.box.length.y();
-  moves_.forget();
+  moves_.start(built_tilt_);
   ++builds_;
 }
 
@@ -531,35 +531,59 @@ std::pair<double, double> largest_two_centre_moves(const Box& box, const Bodies&
   return {std::sqrt(first), std::sqrt(second)};
 }
 
+AffineRebuildTest affine_rebuild_test(const Box& box, double built_tilt, double skin, const std::vector<Shape>& shapes) {
+  // In a box of unchanged lengths, sheared or not: the moves less the affine ones of the
+  // shear, so that a homogeneous flow does not rebuild the list by itself. With u a body's
+  // centre unwrapped at the current tilt (continuous across y), B its value at the build, the
+  // strain e = (tilt - built tilt) / Ly and c the box's centre along y, take
+  // N = u - B - e (B_y - c) x. A pair's separation (i to an image of j, the same lattice
+  // vector since the build) changes by N_i - N_j + e s_y x, s its separation at the build, and
+  // |s_y| <= |s_y now| + |N_i| + |N_j| (the affine moves are along x): a pair not listed
+  // (|s| > r_i + r_j + skin at the build) that touches now (|s| < r_i + r_j <= 2 R) has
+  // (1 + |e|)(|N_i| + |N_j|) + 2 |e| R > skin. Without a tilt's change, e = 0 and N is the
+  // plain move. Between measurements, a drift and a tilt's change add to a body's N at most
+  // its coordinate move (MoveBound::add_drift) and 1.5 |tilt change| (MoveBound::note_wrap:
+  // the change is (image.y - built image.y) dtilt - dtilt (B_y - c) / Ly, each body within half
+  // the box of c at the build and never a box length from it in y while the list holds).
+  double largest_radius = 0.0;
+  for (const Shape& shape : shapes) largest_radius = std::max(largest_radius, shape.bounding_radius);
+  const double strain = (box.tilt_xy - built_tilt) / box.length.y();
+  return {strain, (skin - 2.0 * std::abs(strain) * largest_radius) / (1.0 + std::abs(strain))};
+}
+
+std::pair<double, double> largest_two_move_bounds(const Box& at_build, const std::vector<Shape>& shapes,
+                                                  const Bodies& bodies, const std::vector<Vec3>& built_at,
+                                                  const std::vector<Quat>& built_orientation, std::size_t count) {
+  double first = 0.0, second = 0.0;
+  for (std::size_t b = 0; b < count; ++b) {
+    const Shape& shape = shapes[bodies.shape[b]];
+    const double squared = (unwrapped_position(at_build, bodies, b) - built_at[b]).squaredNorm();
+    if (shape.orientation_free && squared <= second * second) continue;  // (most spheres: no root)
+    const double moved = move_bound(shape, std::sqrt(squared), bodies.orientation[b], built_orientation[b]);
+    if (moved > first) {
+      second = first;
+      first = moved;
+    } else if (moved > second) {
+      second = moved;
+    }
+  }
+  return {first, second};
+}
+
 bool ContactList::needs_rebuild(const SystemState& state) const {
   const Bodies& bodies = state.bodies;
   if (built_unwrapped_.size() != bodies.size()) return true;
   if (all_orientation_free(state.shapes) && state.box.length == built_length_) {
-    // In a box of unchanged lengths, sheared or not: the moves less the affine ones of the
-    // shear, so that a homogeneous flow does not rebuild the list by itself. With u a body's
-    // centre unwrapped at the current tilt (continuous across y), B its value at the build, the
-    // strain e = (tilt - built tilt) / Ly and c the box's centre along y, take
-    // N = u - B - e (B_y - c) x. A pair's separation (i to an image of j, the same lattice
-    // vector since the build) changes by N_i - N_j + e s_y x, s its separation at the build, and
-    // |s_y| <= |s_y now| + |N_i| + |N_j| (the affine moves are along x): a pair not listed
-    // (|s| > r_i + r_j + skin at the build) that touches now (|s| < r_i + r_j <= 2 R) has
-    // (1 + |e|)(|N_i| + |N_j|) + 2 |e| R > skin. Without a tilt's change, e = 0 and N is the
-    // plain move. Between measurements, a drift and a tilt's change add to a body's N at most
-    // its coordinate move (MoveBound::add_drift) and 1.5 |tilt change| (add_shear: the
-    // change is (image.y - built image.y) dtilt - dtilt (B_y - c) / Ly, each body within half
-    // the box of c at the build and never a box length from it in y while the list holds).
-    // (Measured only when the bound since the last measurement could reach the limit.)
-    if (noted_tilt_ != state.box.tilt_xy) moves_.forget();  // (a tilt not noted: measure)
-    double largest_radius = 0.0;
-    for (const Shape& shape : state.shapes) largest_radius = std::max(largest_radius, shape.bounding_radius);
-    const double shift = state.box.tilt_xy - built_tilt_, strain = shift / state.box.length.y();
-    const double limit = (skin_ - 2.0 * std::abs(strain) * largest_radius) / (1.0 + std::abs(strain));
-    const double moves = moves_.bound_or_measure(true, limit, [&] {
+    // (affine_rebuild_test; measured only when the bound since the last measurement could
+    // reach the limit.)
+    moves_.check_noted(state.box.tilt_xy);
+    const AffineRebuildTest test = affine_rebuild_test(state.box, built_tilt_, skin_, state.shapes);
+    const double moves = moves_.bound_or_measure(true, test.limit, [&] {
       const auto [first, second] =
-          largest_two_centre_moves(state.box, bodies, built_unwrapped_, bodies.size(), strain, built_centre_y_);
+          largest_two_centre_moves(state.box, bodies, built_unwrapped_, bodies.size(), test.strain, built_centre_y_);
       return first + second;
     });
-    return moves > limit;
+    return moves > test.limit;
   }
   const double box_change = (state.box.length - built_length_).cwiseAbs().maxCoeff() +
                             std::abs(state.box.tilt_xy - built_tilt_);
@@ -573,19 +597,8 @@ bool ContactList::needs_rebuild(const SystemState& state) const {
   }
   // A pair closes by at most the sum of its two bodies' bounds (move_bound), so the two largest
   // bounds of different bodies decide.
-  double first = 0.0, second = 0.0;
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    const Shape& shape = state.shapes[bodies.shape[b]];
-    const double squared = (unwrapped_position(at_build, bodies, b) - built_unwrapped_[b]).squaredNorm();
-    if (shape.orientation_free && squared <= second * second) continue;  // (most spheres: no root)
-    const double moved = move_bound(shape, std::sqrt(squared), bodies.orientation[b], built_orientation_[b]);
-    if (moved > first) {
-      second = first;
-      first = moved;
-    } else if (moved > second) {
-      second = moved;
-    }
-  }
+  const auto [first, second] =
+      largest_two_move_bounds(at_build, state.shapes, bodies, built_unwrapped_, built_orientation_, bodies.size());
   return first + second + box_change > skin_;
 }
 

@@ -63,6 +63,22 @@ inline double move_bound(const Shape& shape, double centre_move, const Quat& ori
 std::pair<double, double> largest_two_centre_moves(const Box& box, const Bodies& bodies, const std::vector<Vec3>& built_at,
                                                    std::size_t count, double strain = 0.0, double centre_y = 0.0);
 
+/// The rebuild test of centred spheres in a box of unchanged lengths, sheared or not
+/// (ContactList::needs_rebuild; the reasoning is in the function): the strain since the build,
+/// and the limit that the two largest moves less the shear's affine ones (largest_two_centre_moves
+/// with that strain), summed, must not pass.
+struct AffineRebuildTest {
+  double strain, limit;
+};
+AffineRebuildTest affine_rebuild_test(const Box& box, double built_tilt, double skin, const std::vector<Shape>& shapes);
+
+/// The two largest move bounds (move_bound) of different bodies among the first `count` since
+/// their unwrapped positions `built_at` (in `at_build`, the box at the build's tilt) and
+/// orientations: a pair closes by at most the sum of its two bodies' bounds.
+std::pair<double, double> largest_two_move_bounds(const Box& at_build, const std::vector<Shape>& shapes,
+                                                  const Bodies& bodies, const std::vector<Vec3>& built_at,
+                                                  const std::vector<Quat>& built_orientation, std::size_t count);
+
 /// The largest |coordinate| of a point in the box (its rounding scale, for MoveBound).
 inline double coordinate_scale(const Box& box) {
   return (box.lo.cwiseAbs() + box.length).maxCoeff() + std::abs(box.tilt_xy);
@@ -79,7 +95,7 @@ inline double coordinate_scale(const Box& box) {
 /// forget(); a caller that moves bodies otherwise (by hand, a box scaling) must forget(). A new
 /// list starts forgotten: its first test measures. A sheared box's tilt may change: the moves
 /// are taken less the shear's affine ones, unwrapped at the current tilt, which a tilt's change
-/// moves by at most 1.5 |change| a body (add_shear); a crossing of y at another tilt than the
+/// moves by at most 1.5 |change| a body (note_wrap); a crossing of y at another tilt than the
 /// build's forgets (note_wrap; needed when the moves were unwrapped at the build's tilt, which a
 /// crossing then jumped, and kept: it only makes the test measure).
 ///
@@ -105,14 +121,22 @@ class MoveBound {
     return true;
   }
   double value() const { return base_ + terms_ * growth_; }
-  /// After a wrap: a body's crossing of y (wrap_into_box) at a tilt other than the build's
-  /// moves its move unwrapped at the build's tilt, so the bound is forgotten.
+  /// After the tilt's change and the wrap: whether a body crossed y (wrap_into_box) and the
+  /// tilt now. A crossing at a tilt other than the build's jumps a move unwrapped at the build's
+  /// tilt, so the bound is forgotten; the tilt's change since the last note, where the moves are
+  /// taken less the shear's affine ones (ContactList::needs_rebuild), changes a body's by at most
+  /// 1.5 |change|.
   void note_wrap(bool crossed_y, double tilt, double built_tilt) {
     if (crossed_y && tilt != built_tilt) forget();
+    growth_ += 1.5 * std::abs(tilt - noted_tilt_);
+    noted_tilt_ = tilt;
   }
-  /// A change of the tilt by `tilt_change`, where the moves are taken less the shear's affine
-  /// ones (ContactList::needs_rebuild): it changes a body's by at most 1.5 |tilt_change|.
-  void add_shear(double tilt_change) { growth_ += 1.5 * std::abs(tilt_change); }
+  /// A new list, built at `tilt`: its first test measures.
+  void start(double tilt) { forget(), noted_tilt_ = tilt; }
+  /// Before a test at `tilt`: a tilt that no note_wrap saw is not bounded, so forget.
+  void check_noted(double tilt) {
+    if (tilt != noted_tilt_) forget();
+  }
   /// What a rebuild test compares with its limit: the bound when skip(limit) allows it in a box
   /// of unchanged lengths, else `measure()`, remembered as the new base (forgotten in a box whose
   /// lengths changed, where the measurement carries the box's own change).
@@ -131,6 +155,7 @@ class MoveBound {
  private:
   double terms_;
   double base_ = 0.0, growth_ = 0.0;
+  double noted_tilt_ = 0.0;  ///< the tilt at the last note_wrap (or start)
   int drifts_ = 0;
   bool noted_ = false, known_ = false;
 };
@@ -159,12 +184,8 @@ class ContactList {
   }
   void forget_moves() { moves_.forget(); }
   /// After the tilt's change and the wrap: whether a body crossed y (wrap_into_box;
-  /// MoveBound::note_wrap), and the tilt's change since the last note (MoveBound::add_shear).
-  void note_wrap(bool crossed_y, const Box& box) {
-    moves_.note_wrap(crossed_y, box.tilt_xy, built_tilt_);
-    moves_.add_shear(box.tilt_xy - noted_tilt_);
-    noted_tilt_ = box.tilt_xy;
-  }
+  /// MoveBound::note_wrap).
+  void note_wrap(bool crossed_y, const Box& box) { moves_.note_wrap(crossed_y, box.tilt_xy, built_tilt_); }
 
   /// Largest periodic reach the list needs: half the box must exceed it (checked at start-up).
   double required_reach(const SystemState& state) const;
@@ -224,7 +245,6 @@ class ContactList {
   Vec3 built_length_ = Vec3::Zero();
   double built_tilt_ = 0.0;
   double built_centre_y_ = 0.0;  ///< the box's centre along y at the build (the affine moves')
-  double noted_tilt_ = 0.0;      ///< the tilt at the last note_wrap (or build)
   bool binned_ = false;
   // Centred spheres' two largest moves since the build (first + second), bounded between
   // measurements: a cache of needs_rebuild, which measures when the bound is not enough.

@@ -244,9 +244,21 @@ void DistributedSimulation::migrate(std::vector<ContactSpring>& carried) {
     ++body_count[destination[b]];
     ++counters_.migrated;
   }
+  // A spring goes with each of its bodies that leaves: the leaving bodies' ids (in id order,
+  // as the owned slots) are few, so a spring's bodies are looked up among them, not among all
+  // the owned bodies (a search of each spring's two ids among the owned was most of a rebuild's
+  // migration, 0.2-0.4 ms on the sheared spheres).
+  leaving_.clear();
+  for (std::size_t b = 0; b < owned_; ++b)
+    if (destination[b] >= 0) leaving_.push_back({bodies.id[b], destination[b]});
+  const auto leaving_to = [&](std::int64_t id) {
+    const auto it = std::lower_bound(leaving_.begin(), leaving_.end(), id,
+                                     [](const std::pair<std::int64_t, int>& l, std::int64_t v) { return l.first < v; });
+    return it != leaving_.end() && it->first == id ? it->second : -1;
+  };
   for (const ContactSpring& s : carried) {
-    const int si = owned_slot(s.body_i), sj = owned_slot(s.body_j);
-    const int di = si >= 0 ? destination[si] : -1, dj = sj >= 0 ? destination[sj] : -1;
+    if (leaving_.empty()) break;
+    const int di = leaving_to(s.body_i), dj = leaving_to(s.body_j);
     if (di >= 0) {
       Packer p(springs_out[di]);
       pack_spring(p, s);
@@ -340,30 +352,38 @@ void DistributedSimulation::mark_built() {
   for (std::size_t b = 0; b < owned_; ++b) built_unwrapped_[b] = unwrapped_position(state_.box, bodies, b);
   built_length_ = state_.box.length;
   built_tilt_ = state_.box.tilt_xy;
-  moves_.forget();
+  built_centre_y_ = state_.box.lo.y() + 0.5 * state_.box.length.y();
+  moves_.start(built_tilt_);
 }
 
-double DistributedSimulation::largest_displacement(double box_change) {
-  // ContactList's bound per body (move_bound), over the owned bodies; the vote takes twice the
-  // largest (one number per rank travels with the refresh), where the serial list takes the two
-  // largest: more rebuilds, the same forces.
+DistributedSimulation::RebuildVote DistributedSimulation::rebuild_vote() {
+  // ContactList::needs_rebuild's test on the owned bodies: the list is rebuilt when the two
+  // largest moves over all ranks, summed, pass the limit (each body is owned by one rank, so
+  // these are the serial list's two largest, and every pair within reach at the build is in
+  // some rank's list: the ghost width invariant).
   const Bodies& bodies = state_.bodies;
+  if (all_orientation_free(state_.shapes) && state_.box.length == built_length_) {
+    // A rank whose bound on its largest move is below half the limit votes that bound for its
+    // two: it cannot make the vote rebuild alone, and it measures once the bound is no longer
+    // that small. (On one rank the vote is then the serial list's, exactly; on more, a bound
+    // beside another rank's large measured move may rebuild a little early.)
+    moves_.check_noted(state_.box.tilt_xy);
+    const AffineRebuildTest test = affine_rebuild_test(state_.box, built_tilt_, settings_.skin, state_.shapes);
+    if (moves_.skip(0.5 * test.limit)) return {moves_.value(), moves_.value(), test.limit};
+    const auto [first, second] =
+        largest_two_centre_moves(state_.box, bodies, built_unwrapped_, owned_, test.strain, built_centre_y_);
+    moves_.measured(first);
+    return {first, second, test.limit};
+  }
+  moves_.forget();
+  const double box_change = (state_.box.length - built_length_).cwiseAbs().maxCoeff() +
+                            std::abs(state_.box.tilt_xy - built_tilt_);
   const Box at_build = box_at_built_tilt(state_.box, built_tilt_);
-  if (all_orientation_free(state_.shapes)) {
-    // A bound below half of what the skin leaves beside the box's change cannot make the vote
-    // rebuild, nor can it keep another rank's larger measured move from doing so: the vote
-    // decides as if every rank had measured.
-    return moves_.bound_or_measure(state_.box.length == built_length_, 0.5 * (settings_.skin - box_change), [&] {
-      return largest_two_centre_moves(at_build, bodies, built_unwrapped_, owned_).first;
-    });
-  }
-  double largest = 0.0;
-  for (std::size_t b = 0; b < owned_; ++b) {
-    const double centre_move = (unwrapped_position(at_build, bodies, b) - built_unwrapped_[b]).norm();
-    largest = std::max(largest, move_bound(state_.shapes[bodies.shape[b]], centre_move, bodies.orientation[b],
-                                           built_orientation_[b]));
-  }
-  return largest;
+  const auto [first, second] =
+      all_orientation_free(state_.shapes)
+          ? largest_two_centre_moves(at_build, bodies, built_unwrapped_, owned_)
+          : largest_two_move_bounds(at_build, state_.shapes, bodies, built_unwrapped_, built_orientation_, owned_);
+  return {first, second, settings_.skin - box_change};
 }
 
 void DistributedSimulation::step(bool measure) {
@@ -375,24 +395,25 @@ void DistributedSimulation::step(bool measure) {
   moves_.add_drift(drift(bodies, state_.shapes, dt, settings_.rotation, owned_), coordinate_scale(state_.box));  // 2
   state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;                // 3
   moves_.note_wrap(wrap_into_box(state_.box, bodies, owned_), state_.box.tilt_xy, built_tilt_);
-  const double box_change = (state_.box.length - built_length_).cwiseAbs().maxCoeff() +
-                            std::abs(state_.box.tilt_xy - built_tilt_);
-  const double local_largest = largest_displacement(box_change);
+  const RebuildVote mine = rebuild_vote();
   counters_.integrate_seconds += seconds_since(mark);
   const std::int64_t evaluation = state_.step + 1;
 
-  // 4: the rebuild vote (the largest displacement over all ranks) and the ghost refresh travel
+  // 4: the rebuild vote (every rank's two largest moves) and the ghost refresh travel
   // together, while the owned bodies' sphere frames are computed; a refresh that a rebuild then
   // makes useless costs one message per neighbour. Every refresh message leads with its
   // sender's vote, so when every other rank is a neighbour (2 ranks, small grids) the
-  // messages are the vote and no collective is needed; otherwise a non-blocking allreduce.
+  // messages are the vote and no collective is needed; otherwise a non-blocking allgather.
   const bool vote_by_refresh = neighbours_.size() + 1 == static_cast<std::size_t>(ranks());
-  double global_largest = local_largest;
+  TopTwo largest;
+  largest.keep(mine.first), largest.keep(mine.second);
   MPI_Request vote = MPI_REQUEST_NULL;
-  if (!vote_by_refresh)
-    check_mpi(MPI_Iallreduce(&local_largest, &global_largest, 1, MPI_DOUBLE, MPI_MAX, comm_, &vote),
-              "MPI_Iallreduce");
-  pack_refresh(listed_send_, listed_receive_, local_largest, refresh_out_, refresh_in_);
+  const double my_two[2] = {mine.first, mine.second};
+  if (!vote_by_refresh) {
+    votes_.resize(2 * static_cast<std::size_t>(ranks()));
+    check_mpi(MPI_Iallgather(my_two, 2, MPI_DOUBLE, votes_.data(), 2, MPI_DOUBLE, comm_, &vote), "MPI_Iallgather");
+  }
+  pack_refresh(listed_send_, listed_receive_, my_two, refresh_out_, refresh_in_);
   PendingExchange pending;
   pending.start(comm_, neighbours_, refresh_out_, refresh_in_, tag_refresh, counters_.refresh);
   counters_.pack_seconds += seconds_since(mark);
@@ -416,13 +437,15 @@ void DistributedSimulation::step(bool measure) {
     check_mpi(MPI_Wait(&vote, MPI_STATUS_IGNORE), "MPI_Wait");
     ++counters_.collective.calls;
     ++counters_.collective.messages;
-    counters_.collective.bytes += sizeof(double);
+    counters_.collective.bytes += sizeof(my_two);
     counters_.collective.seconds += seconds_since(mark);
+    largest = TopTwo{};  // (every rank's votes, this rank's among them)
+    for (const double v : votes_) largest.keep(v);
   }
-  const double neighbours_largest = unpack_refresh(listed_receive_, refresh_in_, bodies);
-  if (vote_by_refresh) global_largest = std::max(local_largest, neighbours_largest);
+  const TopTwo neighbours_largest = unpack_refresh(listed_receive_, refresh_in_, bodies);
+  if (vote_by_refresh) largest.keep(neighbours_largest.first), largest.keep(neighbours_largest.second);
   counters_.pack_seconds += seconds_since(mark);
-  if (2.0 * global_largest + box_change > settings_.skin) {
+  if (largest.first + largest.second > mine.limit) {
     std::vector<ContactSpring>& carried = carried_springs_;  // (kept: no fresh pages a rebuild)
     list_.touching_springs(state_, frames_, state_.step, carried, true);
     forced_.all = true;  // (migration and the new ghosts move bodies between slots)

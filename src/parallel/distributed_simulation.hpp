@@ -16,8 +16,8 @@
 /// When things move:
 ///  - every step, after the drift, ghosts are refreshed from their owners (13 doubles each),
 ///    while the owned bodies' sphere frames are computed;
-///  - when the Verlet criterion fires (a global decision: the largest displacement over all
-///    ranks, one non-blocking allreduce per step that travels with the refresh), bodies that
+///  - when the Verlet criterion fires (a global decision: the serial list's test on the two
+///    largest moves over all ranks, which travel with the refresh), bodies that
 ///    left their sub-domain migrate to the new owner with their tangential springs (sphere
 ///    pairs and walls), the ghosts are chosen again and every list is rebuilt.
 ///
@@ -42,11 +42,20 @@
 namespace superdem {
 
 /// Communication counters of one rank (sends), by kind.
+/// The two largest of values kept one at a time (the rebuild vote's).
+struct TopTwo {
+  double first = 0.0, second = 0.0;
+  void keep(double v) {
+    second = std::max(second, std::min(first, v));
+    first = std::max(first, v);
+  }
+};
+
 struct DistributedCounters {
   CommCounters refresh;    ///< ghost refresh, every step
   CommCounters migration;  ///< bodies and springs moving to a new owner, at rebuilds
   CommCounters ghosts;     ///< ghost (re)selection, at rebuilds
-  CommCounters collective; ///< the rebuild vote (one allreduce per step) and global sums
+  CommCounters collective; ///< the rebuild vote (one allgather per step, when not in the refresh) and global sums
   std::int64_t steps = 0, rebuilds = 0, migrated = 0;
   /// Wall time of this rank's compute phases, in seconds (for the performance model): the
   /// kicks and drift, the sphere frames, the list builds, the force pass.
@@ -136,18 +145,23 @@ class DistributedSimulation : public Engine {
   void check_box() const;
   void select_ghosts();
   using SlotLists = std::vector<std::vector<int>>;  ///< per neighbour
-  /// A refresh message: the sender's rebuild vote, then 13 doubles per ghost.
-  void pack_refresh(const SlotLists& send, const SlotLists& receive, double vote, std::vector<Buffer>& out,
-                    std::vector<Buffer>& in) const;
-  /// Returns the largest vote received.
-  double unpack_refresh(const SlotLists& receive, const std::vector<Buffer>& in, Bodies& target) const;
+  /// A refresh message: the sender's rebuild vote (its two largest moves), then 13 doubles per
+  /// ghost (9 for centred spheres).
+  void pack_refresh(const SlotLists& send, const SlotLists& receive, const double (&vote)[2],
+                    std::vector<Buffer>& out, std::vector<Buffer>& in) const;
+  /// Returns the two largest of the votes received.
+  TopTwo unpack_refresh(const SlotLists& receive, const std::vector<Buffer>& in, Bodies& target) const;
   void refresh_ghosts(Bodies& target) const;  ///< writes every ghost slot of `target`
   void agree_listed_ghosts();
   void migrate(std::vector<ContactSpring>& carried);
   void mark_built();
-  /// This rank's vote: its largest move bound since the build, or (centred spheres, box lengths
-  /// unchanged) MoveBound's bound when that stays below half of skin - box_change.
-  double largest_displacement(double box_change);
+  /// This rank's rebuild vote: the two largest move bounds of its owned bodies since the build
+  /// (or bounds of them), and the limit that the two largest over all ranks, summed, must not
+  /// pass (the same on every rank).
+  struct RebuildVote {
+    double first, second, limit;
+  };
+  RebuildVote rebuild_vote();
   void add_body_forces();
   ContactTotals evaluate_unchanged(std::vector<ContactRecord>* records) const;
   ContactTotals reduce(const ContactTotals& local) const;
@@ -173,6 +187,7 @@ class DistributedSimulation : public Engine {
   std::size_t owned_ = 0;
   std::vector<char> owned_mask_;                 ///< per slot
   std::vector<ContactSpring> carried_springs_;   ///< a rebuild's springs to carry (a buffer kept between rebuilds)
+  std::vector<std::pair<std::int64_t, int>> leaving_;  ///< a migration's leaving bodies: id, neighbour index
   SlotLists send_slots_;                         ///< per neighbour: owned slots it holds as ghosts
   std::vector<std::size_t> receive_first_;       ///< per neighbour: first ghost slot (size n + 1)
   SlotLists receive_slots_;                      ///< per neighbour: its ghost slots, in order
@@ -199,7 +214,9 @@ class DistributedSimulation : public Engine {
   std::vector<Quat> built_orientation_;
   Vec3 built_length_ = Vec3::Zero();
   double built_tilt_ = 0.0;
+  double built_centre_y_ = 0.0;  ///< the box's centre along y at the build (the affine moves')
   MoveBound moves_{1.0};  ///< the owned centred spheres' largest move since the build
+  std::vector<double> votes_;  ///< every rank's vote, when it travels by a collective
 
   mutable DistributedCounters counters_;
 };

@@ -70,7 +70,7 @@ void DistributedSimulation::select_ghosts() {
   std::fill(owned_mask_.begin(), owned_mask_.begin() + static_cast<std::ptrdiff_t>(owned_), 1);
 }
 
-void DistributedSimulation::pack_refresh(const SlotLists& send, const SlotLists& receive, double vote,
+void DistributedSimulation::pack_refresh(const SlotLists& send, const SlotLists& receive, const double (&vote)[2],
                                          std::vector<Buffer>& out, std::vector<Buffer>& in) const {
   // Every step: sized once, then written in place (a Packer's growth per value cost 8% of a
   // dilute step, measured with perf).
@@ -81,10 +81,10 @@ void DistributedSimulation::pack_refresh(const SlotLists& send, const SlotLists&
   out.resize(n);
   in.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    out[k].resize((1 + send[k].size() * width) * sizeof(double));
+    out[k].resize((2 + send[k].size() * width) * sizeof(double));
     char* at = out[k].data();
-    std::memcpy(at, &vote, sizeof(double));  // this rank's rebuild vote leads every message
-    at += sizeof(double);
+    std::memcpy(at, vote, sizeof(vote));  // this rank's rebuild vote leads every message
+    at += sizeof(vote);
     const auto put = [&at](const double* from, std::size_t count) {
       std::memcpy(at, from, count * sizeof(double));
       at += count * sizeof(double);
@@ -99,20 +99,20 @@ void DistributedSimulation::pack_refresh(const SlotLists& send, const SlotLists&
       put(bodies.velocity[b].data(), 3);
       put(bodies.angular_momentum[b].data(), 3);
     }
-    in[k].resize((1 + receive[k].size() * width) * sizeof(double));
+    in[k].resize((2 + receive[k].size() * width) * sizeof(double));
   }
 }
 
-double DistributedSimulation::unpack_refresh(const SlotLists& receive, const std::vector<Buffer>& in,
+TopTwo DistributedSimulation::unpack_refresh(const SlotLists& receive, const std::vector<Buffer>& in,
                                              Bodies& target) const {
   const bool turn_free = all_orientation_free(state_.shapes);  // (pack_refresh's layout)
-  double largest_vote = 0.0;
+  TopTwo largest;
   for (std::size_t k = 0; k < neighbours_.size(); ++k) {
     const char* at = in[k].data();
-    double vote = 0.0;
-    std::memcpy(&vote, at, sizeof(double));
-    largest_vote = std::max(largest_vote, vote);
-    at += sizeof(double);
+    double vote[2];
+    std::memcpy(vote, at, sizeof(vote));
+    largest.keep(vote[0]), largest.keep(vote[1]);
+    at += sizeof(vote);
     const auto take = [&at](double* to, std::size_t count) {
       std::memcpy(to, at, count * sizeof(double));
       at += count * sizeof(double);
@@ -128,12 +128,12 @@ double DistributedSimulation::unpack_refresh(const SlotLists& receive, const std
       take(target.angular_momentum[b].data(), 3);
     }
   }
-  return largest_vote;
+  return largest;
 }
 
 void DistributedSimulation::refresh_ghosts(Bodies& target) const {
   std::vector<Buffer> out, in;
-  pack_refresh(send_slots_, receive_slots_, 0.0, out, in);
+  pack_refresh(send_slots_, receive_slots_, {0.0, 0.0}, out, in);
   exchange_sized(comm_, neighbours_, out, in, tag_refresh, counters_.refresh);
   unpack_refresh(receive_slots_, in, target);
 }

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <set>
 
 #include "boundary/periodic.hpp"
@@ -318,6 +320,56 @@ TEST(Distributed, LeesEdwardsShearMatchesSerial) {
   int crossed_y = 0;
   for (const Eigen::Vector3i& n : got.bodies.image) crossed_y += n.y() != 0;
   EXPECT_GT(crossed_y, 5);
+}
+
+// A gas of 300 spheres sheared by a Lees-Edwards box at a strain rate of 0.5, their velocities
+// the affine profile plus a small random part: the rebuild vote is the serial list's test (the
+// two largest moves over all ranks, less the shear's affine ones), so that the affine flow does
+// not rebuild the lists by itself. The run is the serial one bit for bit; it rebuilds as often
+// as the serial list on one rank, and at most a few times more on more ranks (a rank's bound
+// beside another rank's large measured move may rebuild early). Counted as moves, the affine
+// flow (the y faces sliding at 8 a / tau, 8e-3 a step against a skin of 0.1) would rebuild
+// about every 12 steps.
+TEST(Distributed, AShearedGasRebuildsAsRarelyAsTheSerialList) {
+  SystemState start;
+  start.shapes = {make_sphere_shape("sphere", 0.5)};
+  start.box.length = Vec3::Constant(16.0);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+  std::normal_distribution<double> random_velocity(0.0, 0.1);
+  const double rate = 0.5, spacing = 16.0 / 7.0, y_mid = 8.0;
+  for (int b = 0; b < 300; ++b) {
+    const Vec3 site(b % 7 + 0.5, b / 7 % 7 + 1.0, b / 49 + 0.5);  // (a layer across y's boundary)
+    Vec3 x = site * spacing + Vec3(jitter(rng), jitter(rng), jitter(rng));
+    x.y() = std::fmod(x.y(), 16.0);
+    const Vec3 v = Vec3(random_velocity(rng), random_velocity(rng), random_velocity(rng)) +
+                   Vec3(rate * (x.y() - y_mid), 0.0, 0.0);
+    start.bodies.add(b + 1, 0, x, Quat::Identity(), v, Vec3::Zero());
+  }
+  start.box.tilt_xy_rate = rate * start.box.length.y();
+  SimulationSettings settings = frictional(1e-3);
+  settings.skin = 0.1;
+  Simulation serial(start, settings);
+  DistributedSimulation parallel(start, settings);
+  const int steps = 400;
+  serial.run(steps);
+  parallel.run(steps);
+  const SystemState got = parallel.snapshot();
+  ASSERT_TRUE(all_ranks(state_hash(got) == state_hash(serial.snapshot())));
+  expect_same_state(got, serial.snapshot());
+  const std::int64_t serial_builds = serial.list_builds(), parallel_builds = parallel.list_builds();
+  EXPECT_LT(serial_builds, steps / 40) << "the affine flow rebuilds the serial list";
+  if (ranks() == 1) {
+    EXPECT_EQ(parallel_builds, serial_builds);
+  } else {
+    EXPECT_LE(parallel_builds, serial_builds + 2);
+  }
+  int crossed_y = 0;
+  for (const Eigen::Vector3i& n : got.bodies.image) crossed_y += n.y() != 0;
+  EXPECT_GT(crossed_y, 0);
+  if (rank() == 0)
+    std::printf("%d ranks: %lld builds, serial %lld, in %d steps; %d bodies crossed y\n", ranks(),
+                static_cast<long long>(parallel_builds), static_cast<long long>(serial_builds), steps, crossed_y);
 }
 
 // The constructor refuses a decomposition that breaks the ghost width invariant, on every rank,

@@ -335,7 +335,7 @@ TEST(PerBodyLoops, TheListMeasuresMovesAfterItForgetsThem) {
 TEST(PerBodyLoops, ATiltsChangeIsBoundedAcrossACrossingOfY) {
   // In a sheared box the rebuild test takes the moves less the shear's affine ones, unwrapped at
   // the current tilt, where a body's crossing of y moves nothing; the tilt's change itself moves
-  // a pair across y by up to itself (MoveBound::add_shear, 1.5 per body). Resting bodies, body 0
+  // a pair across y by up to itself (MoveBound::note_wrap, 1.5 per body). Resting bodies, body 0
   // just below the top of the box, drifting across it after the tilt has changed by 0.6 skin:
   // no pair can have closed by more than 0.6 skin, and the list holds, the crossing noted or
   // not. After another 0.6 skin of tilt (1.2 skin), pairs across y may have closed by more than
