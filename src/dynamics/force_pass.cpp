@@ -334,10 +334,12 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     double* sums = nullptr;
     const std::size_t n_bodies = bodies.size();
     if (RowSums) {
-      scratch.row_sums.resize(8 * n_bodies + 8);
+      // (The rows are zero after each pass's copy; zeroed here only when they were resized.)
+      if (scratch.row_sums.size() != 8 * n_bodies + 8) {
+        scratch.row_sums.assign(8 * n_bodies + 8, 0.0);
+      }
       sums = scratch.row_sums.data();
       sums += (64 - reinterpret_cast<std::uintptr_t>(sums) % 64) % 64 / sizeof(double);
-      std::fill_n(sums, 8 * n_bodies, 0.0);
     }
     double* const force_rows = sums;
     double* const torque_rows = sums ? sums + 4 * n_bodies : nullptr;
@@ -595,8 +597,8 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
 #ifdef SUPERDEM_LANE_ROWS
     if (RowSums) {
       // (The sums start at +0 and are never -0: the same bits as added to zeroed bodies.)
-      lane_rows::rows_to_vec3(force_rows, bodies.force.data()->data(), n_bodies);
-      lane_rows::rows_to_vec3(torque_rows, bodies.torque.data()->data(), n_bodies);
+      lane_rows::rows_to_vec3<true>(force_rows, bodies.force.data()->data(), n_bodies);
+      lane_rows::rows_to_vec3<true>(torque_rows, bodies.torque.data()->data(), n_bodies);
     }
 #endif
     if (SkipCap || scratch.blocks == 0 || ++scratch.passes_since_try >= 256) {

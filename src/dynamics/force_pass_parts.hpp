@@ -75,7 +75,10 @@ inline void to_rows(const double* x, const double* y, const double* z, __m256d (
 
 /// Rows of four doubles (x, y, z, unused) to `n` Vec3 (x, y, z): eight rows, four vectors,
 /// become three vectors by three permutes (the values moved, not changed).
-inline void rows_to_vec3(const double* rows, double* out, std::size_t n) {
+/// Zeroes the rows as it goes (Zero): the next pass's sums then start from them without a fill
+/// of their own, on lines this copy has just brought in.
+template <bool Zero = false>
+inline void rows_to_vec3(double* rows, double* out, std::size_t n) {
   const __m512i first = _mm512_set_epi64(9, 8, 6, 5, 4, 2, 1, 0);      // r0 xyz, r1 xyz, r2 xy
   const __m512i second = _mm512_set_epi64(12, 10, 9, 8, 6, 5, 4, 2);   // r2 z, r3 xyz, r4 xyz, r5 x
   const __m512i third = _mm512_set_epi64(14, 13, 12, 10, 9, 8, 6, 5);  // r5 yz, r6 xyz, r7 xyz
@@ -86,8 +89,14 @@ inline void rows_to_vec3(const double* rows, double* out, std::size_t n) {
     _mm512_storeu_pd(out, _mm512_permutex2var_pd(r01, first, r23));
     _mm512_storeu_pd(out + 8, _mm512_permutex2var_pd(r23, second, r45));
     _mm512_storeu_pd(out + 16, _mm512_permutex2var_pd(r45, third, r67));
+    if constexpr (Zero) {
+      for (int k = 0; k < 32; k += 8) _mm512_storeu_pd(rows + k, _mm512_setzero_pd());
+    }
   }
-  for (; b < n; ++b, rows += 4, out += 3) out[0] = rows[0], out[1] = rows[1], out[2] = rows[2];
+  for (; b < n; ++b, rows += 4, out += 3) {
+    out[0] = rows[0], out[1] = rows[1], out[2] = rows[2];
+    if constexpr (Zero) rows[0] = rows[1] = rows[2] = rows[3] = 0.0;
+  }
 }
 
 }  // namespace lane_rows
