@@ -381,7 +381,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
           const std::int32_t p = pair_of[c];
           const BodyPair& bp = body_pairs[p];
           pair[l] = p, body_i[l] = bp.i, body_j[l] = bp.j;
-          if constexpr (!Uniform) block.m_eff[l] = bp.m_eff;
+          if constexpr (!Uniform) block.m_eff[l] = list.pair_m_eff[p];
           if constexpr (Centred && !Uniform) {
             block.a_r[l] = offset[list.sphere_a[c]].radius, block.b_r[l] = offset[list.sphere_b[c]].radius;
           }
@@ -459,7 +459,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         const Vec3& wj = frames.angular_velocity[bp.j];
         block.wi_x[l] = wi.x(), block.wi_y[l] = wi.y(), block.wi_z[l] = wi.z();
         block.wj_x[l] = wj.x(), block.wj_y[l] = wj.y(), block.wj_z[l] = wj.z();
-        if constexpr (!Uniform) block.m_eff[l] = bp.m_eff;
+        if constexpr (!Uniform) block.m_eff[l] = list.pair_m_eff[p];
         if (l < used) {  // (the copies padding a short last block leave the springs alone)
           if (list.last_touch[c] != evaluation - 1) list.spring[c].setZero();
           list.last_touch[c] = evaluation;

@@ -61,11 +61,11 @@ SafeStep safe_step(const Simulation& sim, const GuardSettings& g) {
   for (std::size_t k = 0; k < touching.size(); ++k) {
     if (touching[k] == 0) continue;
     const BodyPair& bp = list.body_pairs[k];
-    const double rate = touching[k] / bp.m_eff;
+    const double rate = touching[k] / list.pair_m_eff[k];
     if (rate > best_rate) {
       best_rate = rate;
       best_n = touching[k];
-      best_m = bp.m_eff;
+      best_m = list.pair_m_eff[k];
       who = fmt::format("bodies {} and {}", bodies.id[bp.i], bodies.id[bp.j]);
     }
   }
@@ -219,7 +219,7 @@ std::optional<GuardViolation> find_deep_overlap(const Simulation& sim, const Gua
                        v_j - angular_velocity_of(sj, bodies.orientation[bp.j], bodies.angular_momentum[bp.j]).cross(lever_j);
     const double approach = -v_rel.dot(n);
     // The deepest an undamped single spring would go at that speed: v / omega0.
-    const double physical = std::max(approach, 0.0) * std::sqrt(bp.m_eff / p.kn);
+    const double physical = std::max(approach, 0.0) * std::sqrt(list.pair_m_eff[list.pair_of[c]] / p.kn);
     v.body_id = bodies.id[bp.i];
     v.other_body_id = bodies.id[bp.j];
     v.seen = fmt::format("sphere {} (r {:.4g}) overlaps sphere {} of body {} (r {:.4g}) by {:.4g} a = {:.3g} of the "

@@ -178,9 +178,7 @@ bool ContactList::bin_pairs(const SystemState& state, const Eigen::Vector3i& cel
       hits[g] = e;
     }
     for (int h = 0; h < found; ++h) {
-      const int j = bin_slot_[hits[h]];
-      const double m_eff = effective_mass(state.shapes[bodies.shape[b]].mass(), state.shapes[bodies.shape[j]].mass());
-      body_pairs.push_back({b, j, m_eff});
+      body_pairs.push_back({b, bin_slot_[hits[h]]});
     }
   }
   return std::is_sorted(bodies.id.begin(), bodies.id.end());
@@ -202,7 +200,7 @@ void ContactList::build_body_pairs(const SystemState& state, const std::vector<c
     const Shape& sj = state.shapes[bodies.shape[j]];
     const double cut = si.bounding_radius + sj.bounding_radius + skin_;
     const Vec3 d = images.minimum_image(bodies.position[i] - bodies.position[j]);
-    if (d.squaredNorm() < cut * cut) body_pairs.push_back({i, j, effective_mass(si.mass(), sj.mass())});
+    if (d.squaredNorm() < cut * cut) body_pairs.push_back({i, j});
   };
   // Cells of at least `reach` per side along each axis. Across y the tilt shifts the x search
   // (bin_pairs): with the tilt within half the box, a row's x offsets floor(t) - 1 to
@@ -216,10 +214,12 @@ void ContactList::build_body_pairs(const SystemState& state, const std::vector<c
   if (brute_force) {
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j) consider(static_cast<int>(i), static_cast<int>(j));
-  } else {
-    if (bin_pairs(state, cells, owned)) return;  // (already in key order)
   }
-  sort_body_pairs(bodies);
+  if (brute_force || !bin_pairs(state, cells, owned)) sort_body_pairs(bodies);  // (else in key order already)
+  pair_m_eff.resize(body_pairs.size());
+  for (std::size_t p = 0; p < body_pairs.size(); ++p)
+    pair_m_eff[p] = effective_mass(state.shapes[bodies.shape[body_pairs[p].i]].mass(),
+                                   state.shapes[bodies.shape[body_pairs[p].j]].mass());
 }
 
 void ContactList::sort_body_pairs(const Bodies& bodies) {

@@ -40,9 +40,10 @@
 
 namespace superdem {
 
+/// (Eight bytes: the force pass's scan reads a candidate's pair every step; its effective mass,
+/// which only the law of more than one shape reads, is ContactList::pair_m_eff.)
 struct BodyPair {
   int i, j;          ///< body slots, id[i] < id[j]
-  double m_eff;      ///< effective mass of the two bodies
 };
 
 /// How far any contact sphere of a body can have moved since the list was built, given its
@@ -197,6 +198,7 @@ class ContactList {
 
   // The list itself (read and written by the force pass).
   std::vector<BodyPair> body_pairs;
+  std::vector<double> pair_m_eff;       ///< per body pair: the effective mass of its two bodies
   std::vector<std::int32_t> sphere_a;   ///< global contact-sphere index on body i
   std::vector<std::int32_t> sphere_b;   ///< global contact-sphere index on body j
   std::vector<std::int32_t> pair_of;    ///< index into body_pairs
