@@ -405,8 +405,7 @@ void DistributedSimulation::step(bool measure) {
   // sender's vote, so when every other rank is a neighbour (2 ranks, small grids) the
   // messages are the vote and no collective is needed; otherwise a non-blocking allgather.
   const bool vote_by_refresh = neighbours_.size() + 1 == static_cast<std::size_t>(ranks());
-  TopTwo largest;
-  largest.keep(mine.first), largest.keep(mine.second);
+  TopTwo largest;  // (every rank's votes: this rank's and its neighbours', or the allgather's)
   MPI_Request vote = MPI_REQUEST_NULL;
   const double my_two[2] = {mine.first, mine.second};
   if (!vote_by_refresh) {
@@ -439,11 +438,12 @@ void DistributedSimulation::step(bool measure) {
     ++counters_.collective.messages;
     counters_.collective.bytes += sizeof(my_two);
     counters_.collective.seconds += seconds_since(mark);
-    largest = TopTwo{};  // (every rank's votes, this rank's among them)
-    for (const double v : votes_) largest.keep(v);
+    for (const double v : votes_) largest.keep(v);  // (this rank's among them)
   }
   const TopTwo neighbours_largest = unpack_refresh(listed_receive_, refresh_in_, bodies);
-  if (vote_by_refresh) largest.keep(neighbours_largest.first), largest.keep(neighbours_largest.second);
+  if (vote_by_refresh) {
+    for (const double v : {mine.first, mine.second, neighbours_largest.first, neighbours_largest.second}) largest.keep(v);
+  }
   counters_.pack_seconds += seconds_since(mark);
   if (largest.first + largest.second > mine.limit) {
     std::vector<ContactSpring>& carried = carried_springs_;  // (kept: no fresh pages a rebuild)
