@@ -102,12 +102,13 @@ foreach(src ${SUPERDEM_PERF_SOURCES})
 endforeach()
 
 # MPI tests (label mpi): one GoogleTest binary with its own main (MPI around the tests), run by
-# mpirun on 1, 2 and 4 ranks, oversubscribed (CI machines have 2 cores).
+# mpirun on 1, 2, 3 and 4 ranks, oversubscribed (CI machines have 2 cores). Three ranks make a
+# walled chain whose middle rank neighbours both others and whose ends do not.
 file(GLOB SUPERDEM_MPI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/mpi/*.cpp)
 if(SUPERDEM_MPI_TEST_SOURCES)
   add_executable(superdem_mpi_tests ${SUPERDEM_MPI_TEST_SOURCES})
   target_link_libraries(superdem_mpi_tests PRIVATE superdem_lib GTest::gtest)
-  foreach(ranks 1 2 4)
+  foreach(ranks 1 2 3 4)
     add_test(NAME mpi_${ranks}_ranks
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe
                      $<TARGET_FILE:superdem_mpi_tests>)

@@ -153,6 +153,14 @@ DistributedSimulation::DistributedSimulation(const SystemState& global, Simulati
   check_decomposition(grid, state_.box, state_.walls, ghost_width_);
   decomposition_ = Decomposition(grid, rank);
   neighbours_ = decomposition_.neighbours(state_.box);
+  // The rebuild vote and the migration's lost-body flag travel in the neighbours' messages only
+  // if every rank has every other as a neighbour, else by a collective; the choice must be the
+  // same on all ranks. (A walled chain of three has a middle rank with both others as
+  // neighbours and two end ranks with one: choosing by what each rank saw alone, the ends
+  // waited in a collective that the middle never joined.)
+  int all_neighbours = neighbours_.size() + 1 == static_cast<std::size_t>(size) ? 1 : 0;
+  check_mpi(MPI_Allreduce(MPI_IN_PLACE, &all_neighbours, 1, MPI_INT, MPI_LAND, comm_), "MPI_Allreduce");
+  all_neighbours_ = all_neighbours == 1;
 
   // Owned bodies, in id order.
   Bodies all = global.bodies;
@@ -218,7 +226,7 @@ void DistributedSimulation::migrate(std::vector<ContactSpring>& carried) {
   }
   // Every rank must learn it (they throw together): when every other rank is a neighbour the
   // migration messages carry the flag, otherwise a collective does.
-  const bool flag_in_messages = n + 1 == static_cast<std::size_t>(decomposition_.ranks());
+  const bool flag_in_messages = all_neighbours_;
   auto throw_lost = [] {
     throw Error("parallel", "a body moved past a whole sub-domain between two rebuilds (the ghost width invariant "
                             "failed)");
@@ -402,9 +410,9 @@ void DistributedSimulation::step(bool measure) {
   // 4: the rebuild vote (every rank's two largest moves) and the ghost refresh travel
   // together, while the owned bodies' sphere frames are computed; a refresh that a rebuild then
   // makes useless costs one message per neighbour. Every refresh message leads with its
-  // sender's vote, so when every other rank is a neighbour (2 ranks, small grids) the
-  // messages are the vote and no collective is needed; otherwise a non-blocking allgather.
-  const bool vote_by_refresh = neighbours_.size() + 1 == static_cast<std::size_t>(ranks());
+  // sender's vote, so when every rank has every other as a neighbour (2 ranks, small grids)
+  // the messages are the vote and no collective is needed; otherwise a non-blocking allgather.
+  const bool vote_by_refresh = all_neighbours_;
   TopTwo largest;  // (every rank's votes: this rank's and its neighbours', or the allgather's)
   MPI_Request vote = MPI_REQUEST_NULL;
   const double my_two[2] = {mine.first, mine.second};

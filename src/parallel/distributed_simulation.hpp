@@ -179,6 +179,7 @@ class DistributedSimulation : public Engine {
   SimulationSettings settings_;
   Decomposition decomposition_;
   std::vector<int> neighbours_;
+  bool all_neighbours_ = false;  ///< every rank has every other as a neighbour (the same on all ranks)
   double ghost_width_ = 0.0;
   double largest_bounding_radius_ = 0.0;
   std::size_t global_bodies_ = 0;

@@ -294,7 +294,11 @@ TEST(Distributed, WallsGravityDragAndAShrinkingBoxMatchSerial) {
   expect_same_state(got, want);
   EXPECT_GT(wall_contacts_seen, 10);
   EXPECT_FALSE(got.wall_history.empty());
-  if (ranks() > 1) {
+  // The fifth layer sits on x = 10, a sub-domain boundary when x is split in an even number of
+  // slabs. On 3 ranks (slabs at 6.67 and 13.3, between layers) no body need cross; there the
+  // test is the walled chain whose end ranks have one neighbour and whose middle rank has two,
+  // which once deadlocked (the ranks chose the vote's path each by its own neighbours).
+  if (ranks() > 1 && parallel.decomposition().grid()[0] % 2 == 0) {
     EXPECT_GT(sum_over_ranks(parallel.counters().migrated), 0);
   }
 }
