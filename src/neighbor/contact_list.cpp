@@ -516,18 +516,14 @@ std::pair<double, double> largest_two_centre_moves(const Box& box, const Bodies&
     const double dy = uy - built[3 * b + 1], dz = uz - built[3 * b + 2];
     return dx * dx + dy * dy + dz * dz;
   };
-  const auto keep = [](double& first, double& second, double d) {
-    second = std::max(second, std::min(first, d));
-    first = std::max(first, d);
-  };
   const std::size_t n = std::min(count, built_at.size());
   std::size_t b = 0;
   for (; b + width <= n; b += width)
-    for (std::size_t l = 0; l < width; ++l) keep(top[l], next[l], squared_move(b + l));
-  for (; b < n; ++b) keep(top[0], next[0], squared_move(b));
+    for (std::size_t l = 0; l < width; ++l) keep_top_two(top[l], next[l], squared_move(b + l));
+  for (; b < n; ++b) keep_top_two(top[0], next[0], squared_move(b));
   double first = 0.0, second = 0.0;
-  for (std::size_t l = 0; l < width; ++l) keep(first, second, top[l]);
-  for (std::size_t l = 0; l < width; ++l) keep(first, second, next[l]);  // (each below `first`)
+  for (std::size_t l = 0; l < width; ++l) keep_top_two(first, second, top[l]);
+  for (std::size_t l = 0; l < width; ++l) keep_top_two(first, second, next[l]);  // (each below `first`)
   return {std::sqrt(first), std::sqrt(second)};
 }
 
@@ -585,21 +581,26 @@ bool ContactList::needs_rebuild(const SystemState& state) const {
     });
     return moves > test.limit;
   }
-  const double box_change = (state.box.length - built_length_).cwiseAbs().maxCoeff() +
-                            std::abs(state.box.tilt_xy - built_tilt_);
-  const Box at_build = box_at_built_tilt(state.box, built_tilt_);
-  if (all_orientation_free(state.shapes)) {
-    // (In a box whose lengths changed: measured every step, at the build's tilt; the bound,
-    // which the box's own change does not bound, is forgotten.)
-    moves_.forget();
-    const auto [first, second] = largest_two_centre_moves(at_build, bodies, built_unwrapped_, bodies.size());
-    return first + second + box_change > skin_;
-  }
-  // A pair closes by at most the sum of its two bodies' bounds (move_bound), so the two largest
-  // bounds of different bodies decide.
+  // (Measured every step; the bound, which the box's own change does not bound, is forgotten.)
+  moves_.forget();
+  const RebuildMoves moves = moves_since_build(state.box, built_length_, built_tilt_, skin_, state.shapes, bodies,
+                                               built_unwrapped_, built_orientation_, bodies.size());
+  return moves.first + moves.second > moves.limit;
+}
+
+RebuildMoves moves_since_build(const Box& box, const Vec3& built_length, double built_tilt, double skin,
+                               const std::vector<Shape>& shapes, const Bodies& bodies,
+                               const std::vector<Vec3>& built_unwrapped, const std::vector<Quat>& built_orientation,
+                               std::size_t count) {
+  const double box_change = (box.length - built_length).cwiseAbs().maxCoeff() + std::abs(box.tilt_xy - built_tilt);
+  const Box at_build = box_at_built_tilt(box, built_tilt);
+  // A pair closes by at most the sum of its two bodies' bounds (move_bound; a centred sphere's
+  // is its centre's move), so the two largest of different bodies decide.
   const auto [first, second] =
-      largest_two_move_bounds(at_build, state.shapes, bodies, built_unwrapped_, built_orientation_, bodies.size());
-  return first + second + box_change > skin_;
+      all_orientation_free(shapes)
+          ? largest_two_centre_moves(at_build, bodies, built_unwrapped, count)
+          : largest_two_move_bounds(at_build, shapes, bodies, built_unwrapped, built_orientation, count);
+  return {first, second, skin - box_change};
 }
 
 std::vector<ContactSpring> ContactList::touching_springs(const SystemState& state, const SphereFrames& frames,

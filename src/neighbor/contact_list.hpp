@@ -54,6 +54,13 @@ inline double move_bound(const Shape& shape, double centre_move, const Quat& ori
   return centre_move + rotation_displacement_bound(orientation, built, shape.bounding_radius);
 }
 
+/// Keeps `d` among the two largest, `first` >= `second`, branch-free (so that loops of it run by
+/// whole vectors).
+inline void keep_top_two(double& first, double& second, double d) {
+  second = std::max(second, std::min(first, d));
+  first = std::max(first, d);
+}
+
 /// The two largest centre moves of different bodies among the first `count` since their
 /// unwrapped positions `built_at`, for centred spheres (their bound is the centre's move): the
 /// roots of the two largest squared moves. Eight lanes each keep their two largest, branch-free,
@@ -79,6 +86,18 @@ AffineRebuildTest affine_rebuild_test(const Box& box, double built_tilt, double 
 std::pair<double, double> largest_two_move_bounds(const Box& at_build, const std::vector<Shape>& shapes,
                                                   const Bodies& bodies, const std::vector<Vec3>& built_at,
                                                   const std::vector<Quat>& built_orientation, std::size_t count);
+
+/// The rebuild test outside affine_rebuild_test's case (a box whose lengths changed, or bodies
+/// that turn): the two largest moves of the first `count` bodies since the build, at the
+/// build's tilt (centred spheres by their centres' moves, other bodies by their move bounds),
+/// and the limit their sum must not pass, the skin less the box's change since the build.
+struct RebuildMoves {
+  double first, second, limit;
+};
+RebuildMoves moves_since_build(const Box& box, const Vec3& built_length, double built_tilt, double skin,
+                               const std::vector<Shape>& shapes, const Bodies& bodies,
+                               const std::vector<Vec3>& built_unwrapped, const std::vector<Quat>& built_orientation,
+                               std::size_t count);
 
 /// The largest |coordinate| of a point in the box (its rounding scale, for MoveBound).
 inline double coordinate_scale(const Box& box) {

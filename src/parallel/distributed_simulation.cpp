@@ -364,7 +364,7 @@ void DistributedSimulation::mark_built() {
   moves_.start(built_tilt_);
 }
 
-DistributedSimulation::RebuildVote DistributedSimulation::rebuild_vote() {
+RebuildMoves DistributedSimulation::rebuild_vote() {
   // ContactList::needs_rebuild's test on the owned bodies: the list is rebuilt when the two
   // largest moves over all ranks, summed, pass the limit (each body is owned by one rank, so
   // these are the serial list's two largest, and every pair within reach at the build is in
@@ -384,14 +384,8 @@ DistributedSimulation::RebuildVote DistributedSimulation::rebuild_vote() {
     return {first, second, test.limit};
   }
   moves_.forget();
-  const double box_change = (state_.box.length - built_length_).cwiseAbs().maxCoeff() +
-                            std::abs(state_.box.tilt_xy - built_tilt_);
-  const Box at_build = box_at_built_tilt(state_.box, built_tilt_);
-  const auto [first, second] =
-      all_orientation_free(state_.shapes)
-          ? largest_two_centre_moves(at_build, bodies, built_unwrapped_, owned_)
-          : largest_two_move_bounds(at_build, state_.shapes, bodies, built_unwrapped_, built_orientation_, owned_);
-  return {first, second, settings_.skin - box_change};
+  return moves_since_build(state_.box, built_length_, built_tilt_, settings_.skin, state_.shapes, bodies,
+                           built_unwrapped_, built_orientation_, owned_);
 }
 
 void DistributedSimulation::step(bool measure) {
@@ -403,7 +397,7 @@ void DistributedSimulation::step(bool measure) {
   moves_.add_drift(drift(bodies, state_.shapes, dt, settings_.rotation, owned_), coordinate_scale(state_.box));  // 2
   state_.box.tilt_xy += state_.box.tilt_xy_rate * dt;                // 3
   moves_.note_wrap(wrap_into_box(state_.box, bodies, owned_), state_.box.tilt_xy, built_tilt_);
-  const RebuildVote mine = rebuild_vote();
+  const RebuildMoves mine = rebuild_vote();
   counters_.integrate_seconds += seconds_since(mark);
   const std::int64_t evaluation = state_.step + 1;
 

@@ -45,10 +45,7 @@ namespace superdem {
 /// The two largest of values kept one at a time (the rebuild vote's).
 struct TopTwo {
   double first = 0.0, second = 0.0;
-  void keep(double v) {
-    second = std::max(second, std::min(first, v));
-    first = std::max(first, v);
-  }
+  void keep(double v) { keep_top_two(first, second, v); }
 };
 
 struct DistributedCounters {
@@ -158,10 +155,7 @@ class DistributedSimulation : public Engine {
   /// This rank's rebuild vote: the two largest move bounds of its owned bodies since the build
   /// (or bounds of them), and the limit that the two largest over all ranks, summed, must not
   /// pass (the same on every rank).
-  struct RebuildVote {
-    double first, second, limit;
-  };
-  RebuildVote rebuild_vote();
+  RebuildMoves rebuild_vote();
   void add_body_forces();
   ContactTotals evaluate_unchanged(std::vector<ContactRecord>* records) const;
   ContactTotals reduce(const ContactTotals& local) const;
