@@ -1,0 +1,69 @@
+#pragma once
+// The distributed engine's bodies and springs as they travel in its messages, shared by its
+// files (distributed_simulation.cpp: migration; global_views.cpp: the gathered snapshot).
+// Internal to src/parallel/.
+#include <string>
+
+#include "io/error.hpp"
+#include "parallel/mpi.hpp"
+#include "parallel/neighbour_exchange.hpp"
+#include "state/system_state.hpp"
+
+namespace superdem::distributed {
+
+inline void check_mpi(int code, const char* what) {
+  if (code != MPI_SUCCESS) throw Error("MPI", std::string(what) + " failed");
+}
+
+inline void copy_body(const Bodies& from, std::size_t k, Bodies& to) {
+  to.add(from.id[k], from.shape[k], from.position[k], from.orientation[k], from.velocity[k],
+         from.angular_momentum[k]);
+  to.image.back() = from.image[k];
+  to.force.back() = from.force[k];
+  to.torque.back() = from.torque[k];
+}
+
+inline void pack_body(Packer& p, const Bodies& b, std::size_t k) {
+  p.put(b.id[k]);
+  p.put(b.shape[k]);
+  p.put(b.position[k]);
+  p.put(b.image[k]);
+  p.put(b.orientation[k]);
+  p.put(b.velocity[k]);
+  p.put(b.angular_momentum[k]);
+  p.put(b.force[k]);
+  p.put(b.torque[k]);
+}
+
+inline void unpack_body(Unpacker& u, Bodies& b) {
+  const auto id = u.get<std::int64_t>();
+  const int shape = u.get<int>();
+  const Vec3 x = u.get_vec();
+  const Eigen::Vector3i image = u.get_image();
+  const Quat q = u.get_quat();
+  const Vec3 v = u.get_vec(), l = u.get_vec(), f = u.get_vec(), t = u.get_vec();
+  b.add(id, shape, x, q, v, l);
+  b.image.back() = image;
+  b.force.back() = f;
+  b.torque.back() = t;
+}
+
+inline void pack_spring(Packer& p, const ContactSpring& s) {
+  p.put(s.body_i);
+  p.put(s.body_j);
+  p.put(s.sphere_i);
+  p.put(s.sphere_j);
+  p.put(s.spring);
+}
+
+inline ContactSpring unpack_spring(Unpacker& u) {
+  ContactSpring s;
+  s.body_i = u.get<std::int64_t>();
+  s.body_j = u.get<std::int64_t>();
+  s.sphere_i = u.get<std::int32_t>();
+  s.sphere_j = u.get<std::int32_t>();
+  s.spring = u.get_vec();
+  return s;
+}
+
+}  // namespace superdem::distributed
