@@ -1,11 +1,20 @@
 // The mu(I) law of frictionless spheres against Peyneau & Roux (2008): mu0 about 0.10, alpha near
-// 0.5, d about 5 mu0 (PHYSICS.md §8), from four shear rates of the small cell of
-// tests/validation/test_shear.cpp (187 bidisperse spheres, 12 x 7 a, gap about 22 a), with the
-// study's no-curvature rule for mu0 (measure/rheology.hpp). Slow: the smallest rate needs about
-// 5e6 steps. The tolerances are those of a small cell (the full check is the campaign).
+// 0.5 (PHYSICS.md §8), from the reduced campaign's cell and estimator
+// (campaigns/reduced_shear_spheres.json at mu = 0: its base case, the bidisperse 187-sphere cell
+// with a gap of about 22 a, its seven upper-wall speeds and two seeds, one point per speed from
+// the seeds' mean, and the no-curvature rule over every point; analysis/fig45_shear.cpp). Slow:
+// fourteen runs, the smallest speed about as costly as the others together. The tolerances are
+// those of a small cell (figures/README.md, Fig. 4: mu0 = 0.104 +- 0.014, alpha = 0.39 +- 0.09).
+//
+// Until 2026-12-24 the test took four speeds (I = 1e-3 to 0.024) and one seed, and the
+// no-curvature rule over those four had no root: over so narrow a range the lowest point, within
+// its error, decided whether log(mu~ - mu0) against log I could be made straight.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "dynamics/simulation.hpp"
 #include "io/case_config.hpp"
@@ -15,29 +24,38 @@
 using namespace superdem;
 
 TEST(ShearSlow, FrictionlessSpheresMuOfIFollowsPeyneauRoux) {
+  const std::filesystem::path base = std::filesystem::path(SUPERDEM_SOURCE_DIR) / "campaigns/cases/shear_spheres_mu0_v0.3.json";
+  std::ifstream in(base);
+  ASSERT_TRUE(in) << base;
+  const nlohmann::json base_case = nlohmann::json::parse(in);
+  ASSERT_EQ(base_case["contact"]["mu"].get<double>(), 0.0);
   std::vector<RheologyPoint> points;
-  for (double v_upp : {0.1, 0.3, 1.0, 3.0}) {
-    const nlohmann::json j = {
-        {"shapes", {{{"name", "small"}, {"sphere", 1.0}}, {{"name", "large"}, {"sphere", 1.4}}}},
-        {"bodies", {{{"shape", "small"}, {"count", 137}}, {{"shape", "large"}, {"count", 50}}}},
-        {"box", {{"size", {60.0, 12.0, 7.0}}, {"x", "walls"}}},
-        {"contact", {{"mu", 0.0}}},
-        {"seed", 1},
-        {"protocol",
-         {{"type", "shear"}, {"pressure", 1e-3}, {"v_upp", v_upp}, {"fill_gamma_factor", 11.0},
-          {"average_strain", 3.0}, {"max_transient_strain", 8.0}}}};
-    const CaseConfig c = read_case(j, ".");
-    Simulation sim(initial_state(c), c.settings);
-    ShearProtocol protocol(read_shear_settings(c.protocol, "/protocol"));
-    while (!protocol.advance(sim)) {
+  for (double v_upp : {0.1, 0.3, 0.6, 1.0, 2.0, 3.0, 10.0}) {
+    std::vector<double> is, mus;
+    double block = 0.0;
+    for (int seed : {1, 2}) {
+      nlohmann::json j = base_case;
+      j["protocol"]["v_upp"] = v_upp;
+      j["seed"] = seed;
+      const CaseConfig c = read_case(j, base.parent_path().string());
+      Simulation sim(initial_state(c), c.settings);
+      ShearProtocol protocol(read_shear_settings(c.protocol, "/protocol"));
+      while (!protocol.advance(sim)) {
+      }
+      const nlohmann::json r = protocol.result(sim);
+      is.push_back(r["inertial_number"]["bulk"]["mean"].get<double>());
+      mus.push_back(r["mu"]["mean"].get<double>());
+      const double err = r["mu"]["error"].get<double>();
+      block += err * err;
+      std::printf("v_upp %.2f seed %d: I = %.4g, mu~ = %.4f +- %.4f\n", v_upp, seed, is.back(), mus.back(), err);
     }
-    const nlohmann::json r = protocol.result(sim);
-    const double i = r["inertial_number"]["bulk"]["mean"].get<double>();
-    const double mu = r["mu"]["mean"].get<double>(), err = r["mu"]["error"].get<double>();
-    std::printf("v_upp %.2f: I = %.4g, mu~ = %.4f +- %.4f\n", v_upp, i, mu, err);
-    points.push_back({i, mu, err});
+    // The seeds' mean, with the larger of the runs' own error and the seeds' standard error.
+    const double i = 0.5 * (is[0] + is[1]), mu = 0.5 * (mus[0] + mus[1]);
+    const double sem = std::abs(mus[0] - mus[1]) / 2.0;  // sqrt(sum (x - mean)^2 / (n (n - 1))) for n = 2
+    points.push_back({i, mu, std::max(std::sqrt(block) / 2.0, sem)});
   }
-  const RheologyFit f = fit_rheology(points, Mu0Rule::no_curvature, {.small_points = 4, .resamples = 200});
+  const RheologyFit f = fit_rheology(points, Mu0Rule::no_curvature,
+                                     {.small_points = static_cast<int>(points.size()), .resamples = 200});
   std::printf("%s\n", rheology_fit_json(f).dump(1).c_str());
   EXPECT_NEAR(f.mu0, 0.10, 0.03);
   EXPECT_NEAR(f.alpha, 0.5, 0.2);
