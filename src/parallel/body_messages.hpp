@@ -1,6 +1,7 @@
 #pragma once
 // The distributed engine's bodies and springs as they travel in its messages, shared by its
-// files (distributed_simulation.cpp: migration; global_views.cpp: the gathered snapshot).
+// files (distributed_simulation.cpp: migration; ghosts.cpp: ghost selection; global_views.cpp:
+// the gathered snapshot).
 // Internal to src/parallel/.
 #include <string>
 
@@ -9,7 +10,18 @@
 #include "parallel/neighbour_exchange.hpp"
 #include "state/system_state.hpp"
 
-namespace superdem::distributed {
+namespace superdem {
+
+/// Everything of a state that is the same on every rank (its shapes, box, walls, step, time
+/// and random stream), not its bodies, springs or `forces_current`.
+inline void copy_global_fields(const SystemState& from, SystemState& to) {
+  to.shapes = from.shapes;
+  to.box = from.box;
+  to.walls = from.walls;
+  to.step = from.step;
+  to.time = from.time;
+  to.rng = from.rng;
+}
 
 inline void check_mpi(int code, const char* what) {
   if (code != MPI_SUCCESS) throw Error("MPI", std::string(what) + " failed");
@@ -23,7 +35,9 @@ inline void copy_body(const Bodies& from, std::size_t k, Bodies& to) {
   to.torque.back() = from.torque[k];
 }
 
-inline void pack_body(Packer& p, const Bodies& b, std::size_t k) {
+/// A body's state without its force and torque: what a ghost is sent (its forces are summed
+/// where it is owned).
+inline void pack_body_state(Packer& p, const Bodies& b, std::size_t k) {
   p.put(b.id[k]);
   p.put(b.shape[k]);
   p.put(b.position[k]);
@@ -31,21 +45,31 @@ inline void pack_body(Packer& p, const Bodies& b, std::size_t k) {
   p.put(b.orientation[k]);
   p.put(b.velocity[k]);
   p.put(b.angular_momentum[k]);
-  p.put(b.force[k]);
-  p.put(b.torque[k]);
 }
 
-inline void unpack_body(Unpacker& u, Bodies& b) {
+/// Appends a body sent by pack_body_state (force and torque zero).
+inline void unpack_body_state(Unpacker& u, Bodies& b) {
   const auto id = u.get<std::int64_t>();
   const int shape = u.get<int>();
   const Vec3 x = u.get_vec();
   const Eigen::Vector3i image = u.get_image();
   const Quat q = u.get_quat();
-  const Vec3 v = u.get_vec(), l = u.get_vec(), f = u.get_vec(), t = u.get_vec();
+  const Vec3 v = u.get_vec(), l = u.get_vec();
   b.add(id, shape, x, q, v, l);
   b.image.back() = image;
-  b.force.back() = f;
-  b.torque.back() = t;
+}
+
+/// A whole body, its force and torque too (a migrating body, a snapshot's).
+inline void pack_body(Packer& p, const Bodies& b, std::size_t k) {
+  pack_body_state(p, b, k);
+  p.put(b.force[k]);
+  p.put(b.torque[k]);
+}
+
+inline void unpack_body(Unpacker& u, Bodies& b) {
+  unpack_body_state(u, b);
+  b.force.back() = u.get_vec();
+  b.torque.back() = u.get_vec();
 }
 
 inline void pack_spring(Packer& p, const ContactSpring& s) {
@@ -66,4 +90,4 @@ inline ContactSpring unpack_spring(Unpacker& u) {
   return s;
 }
 
-}  // namespace superdem::distributed
+}  // namespace superdem

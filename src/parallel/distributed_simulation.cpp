@@ -14,13 +14,6 @@
 
 namespace superdem {
 
-using distributed::check_mpi;
-using distributed::copy_body;
-using distributed::pack_body;
-using distributed::pack_spring;
-using distributed::unpack_body;
-using distributed::unpack_spring;
-
 namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point& mark) {
@@ -46,13 +39,8 @@ DistributedSimulation::DistributedSimulation(const SystemState& global, Simulati
   global_bodies_ = global.bodies.size();
 
   // Every check uses only the global state, the same on every rank: all ranks fail together.
-  state_.shapes = global.shapes;
-  state_.box = global.box;
-  state_.walls = global.walls;
+  copy_global_fields(global, state_);
   state_.forces_current = global.forces_current;
-  state_.step = global.step;
-  state_.time = global.time;
-  state_.rng = global.rng;
   check_box();
   if (grid == std::array<int, 3>{0, 0, 0}) {
     grid = choose_grid(state_.box, state_.walls, size, ghost_width_);

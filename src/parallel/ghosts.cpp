@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "parallel/body_messages.hpp"
 #include "parallel/distributed_simulation.hpp"
 
 namespace superdem {
@@ -38,29 +39,14 @@ void DistributedSimulation::select_ghosts() {
       if (decomposition_.distance_to(state_.box, neighbours_[k], bodies.position[b]) <= width) {
         send_slots_[k].push_back(static_cast<int>(b));
         Packer p(out[k]);
-        p.put(bodies.id[b]);
-        p.put(bodies.shape[b]);
-        p.put(bodies.position[b]);
-        p.put(bodies.image[b]);
-        p.put(bodies.orientation[b]);
-        p.put(bodies.velocity[b]);
-        p.put(bodies.angular_momentum[b]);
+        pack_body_state(p, bodies, b);
       }
   const std::vector<Buffer> in = exchange(comm_, neighbours_, out, tag_ghosts, counters_.ghosts);
   receive_first_.assign(n + 1, owned_);
   for (std::size_t k = 0; k < n; ++k) {
     receive_first_[k] = state_.bodies.size();
     Unpacker u(in[k]);
-    while (!u.done()) {
-      const auto id = u.get<std::int64_t>();
-      const int shape = u.get<int>();
-      const Vec3 x = u.get_vec();
-      const Eigen::Vector3i image = u.get_image();
-      const Quat q = u.get_quat();
-      const Vec3 v = u.get_vec(), l = u.get_vec();
-      state_.bodies.add(id, shape, x, q, v, l);
-      state_.bodies.image.back() = image;
-    }
+    while (!u.done()) unpack_body_state(u, state_.bodies);
   }
   receive_first_[n] = state_.bodies.size();
   receive_slots_.assign(n, {});

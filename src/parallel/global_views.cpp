@@ -11,13 +11,6 @@
 
 namespace superdem {
 
-using distributed::check_mpi;
-using distributed::copy_body;
-using distributed::pack_body;
-using distributed::pack_spring;
-using distributed::unpack_body;
-using distributed::unpack_spring;
-
 namespace {
 
 auto spring_key(const ContactSpring& s) { return std::tie(s.body_i, s.body_j, s.sphere_i, s.sphere_j); }
@@ -243,12 +236,7 @@ SystemState DistributedSimulation::snapshot() const {
   }
 
   SystemState s;
-  s.shapes = state_.shapes;
-  s.box = state_.box;
-  s.walls = state_.walls;
-  s.step = state_.step;
-  s.time = state_.time;
-  s.rng = state_.rng;
+  copy_global_fields(state_, s);
   s.forces_current = true;
   Bodies gathered;
   for (const Buffer& b : all_gather(comm_, mine, counters_.collective)) {
