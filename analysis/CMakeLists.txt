@@ -22,6 +22,11 @@ foreach(fig fig1 fig2 fig3 fig4 fig5 fidelity)
   target_link_libraries(superdem-${fig} PRIVATE superdem_analysis)
 endforeach()
 
+# The slow μ(I) test takes a speed's point as the figures do (seed_mean).
+if(TARGET superdem_slow_tests)
+  target_link_libraries(superdem_slow_tests PRIVATE superdem_analysis)
+endif()
+
 # The unit tests (tests/unit/test_analysis_*.cpp) call the library directly and run the binaries.
 if(TARGET superdem_unit_tests)
   target_link_libraries(superdem_unit_tests PRIVATE superdem_analysis)

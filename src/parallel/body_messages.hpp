@@ -3,10 +3,6 @@
 // files (distributed_simulation.cpp: migration; ghosts.cpp: ghost selection; global_views.cpp:
 // the gathered snapshot).
 // Internal to src/parallel/.
-#include <string>
-
-#include "io/error.hpp"
-#include "parallel/mpi.hpp"
 #include "parallel/neighbour_exchange.hpp"
 #include "state/system_state.hpp"
 
@@ -21,10 +17,6 @@ inline void copy_global_fields(const SystemState& from, SystemState& to) {
   to.step = from.step;
   to.time = from.time;
   to.rng = from.rng;
-}
-
-inline void check_mpi(int code, const char* what) {
-  if (code != MPI_SUCCESS) throw Error("MPI", std::string(what) + " failed");
 }
 
 inline void copy_body(const Bodies& from, std::size_t k, Bodies& to) {

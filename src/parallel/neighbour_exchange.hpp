@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include "parallel/mpi.hpp"
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -16,6 +17,11 @@
 #include "math/vec.hpp"
 
 namespace superdem {
+
+/// An MPI call's result: throws superdem::Error("MPI", "<what> failed") unless it succeeded.
+inline void check_mpi(int code, const char* what) {
+  if (code != MPI_SUCCESS) throw Error("MPI", std::string(what) + " failed");
+}
 
 /// Traffic of one kind of exchange, summed over its calls (this rank's sends).
 struct CommCounters {

@@ -20,6 +20,7 @@
 #include "io/case_config.hpp"
 #include "measure/rheology.hpp"
 #include "protocols/shear.hpp"
+#include "stats.hpp"
 
 using namespace superdem;
 
@@ -49,10 +50,10 @@ TEST(ShearSlow, FrictionlessSpheresMuOfIFollowsPeyneauRoux) {
       block += err * err;
       std::printf("v_upp %.2f seed %d: I = %.4g, mu~ = %.4f +- %.4f\n", v_upp, seed, is.back(), mus.back(), err);
     }
-    // The seeds' mean, with the larger of the runs' own error and the seeds' standard error.
-    const double i = 0.5 * (is[0] + is[1]), mu = 0.5 * (mus[0] + mus[1]);
-    const double sem = std::abs(mus[0] - mus[1]) / 2.0;  // sqrt(sum (x - mean)^2 / (n (n - 1))) for n = 2
-    points.push_back({i, mu, std::max(std::sqrt(block) / 2.0, sem)});
+    // The seeds' mean, with the larger of the runs' own error and the seeds' standard error
+    // (analysis/fig45_shear.cpp's point per speed).
+    const analysis::SeedMean mu = analysis::seed_mean(mus);
+    points.push_back({analysis::seed_mean(is).mean, mu.mean, std::max(std::sqrt(block) / mu.n, mu.sem)});
   }
   const RheologyFit f = fit_rheology(points, Mu0Rule::no_curvature,
                                      {.small_points = static_cast<int>(points.size()), .resamples = 200});
