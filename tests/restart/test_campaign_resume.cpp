@@ -65,7 +65,12 @@ TEST(CampaignResume, HardInterruptionsCompleteWithTheResultsOfAnUninterruptedRun
     return false;
   }));
   ASSERT_EQ(::kill(static_cast<pid_t>(victim_pid), SIGKILL), 0);
-  ASSERT_TRUE(wait_until([&] { return !lock_holder(folder(victim)); }));  // reaped by the runner
+  // Reaped and reported by the runner. (The lock goes when the process dies, before the runner
+  // reaps it: waiting for the lock alone let a loaded machine kill the runner before its report.)
+  ASSERT_TRUE(wait_until([&] {
+    return !lock_holder(folder(victim)) &&
+           scenes::slurp(root + "/run1.txt").find("interrupted " + victim) != std::string::npos;
+  })) << scenes::slurp(root + "/run1.txt");
   // 3. SIGKILL the runner while another case runs (after a checkpoint).
   std::string orphan;
   ASSERT_TRUE(wait_until([&] {
