@@ -74,7 +74,11 @@ struct alignas(64) LawStage {
 /// law_blocks' second half on lane l: the Coulomb cap (MaySlide), then the outputs. Without
 /// MaySlide the cap's square root and division are left out, which is exact where the lane does
 /// not slide: its scale would be 1 (x * 1.0 is x) and its spring would stay.
-template <bool MaySlide>
+/// Lean: a step's pass, whose sums read only the force, the torques and the spring; the normal,
+/// lever, overlap and normal force (for totals and records) are not stored, nor tj when
+/// Mirrored (tj = -ti, compute_forces' sums). The stores of whole vectors bound the law, and
+/// these were eleven of its twenty a lane.
+template <bool MaySlide, bool Lean = false, bool Mirrored = false>
 [[gnu::always_inline]] inline void law_outputs(LawBlock& b, const LawStage& g, int l, double inv_kt) {
   double sx = g.sx[l], sy = g.sy[l], sz = g.sz[l];
   double ftx = g.ftx[l], fty = g.fty[l], ftz = g.ftz[l];
@@ -102,9 +106,12 @@ template <bool MaySlide>
   b.f_x[l] = fx, b.f_y[l] = fy, b.f_z[l] = fz;
   b.ti_x[l] = fused(liy, fz, -(liz * fy)), b.ti_y[l] = fused(liz, fx, -(lix * fz));
   b.ti_z[l] = fused(lix, fy, -(liy * fx));
-  b.tj_x[l] = fused(ljy, fz, -(ljz * fy)), b.tj_y[l] = fused(ljz, fx, -(ljx * fz));
-  b.tj_z[l] = fused(ljx, fy, -(ljy * fx));
   b.s_x[l] = sx, b.s_y[l] = sy, b.s_z[l] = sz;
+  if constexpr (!(Lean && Mirrored)) {
+    b.tj_x[l] = fused(ljy, fz, -(ljz * fy)), b.tj_y[l] = fused(ljz, fx, -(ljx * fz));
+    b.tj_z[l] = fused(ljx, fy, -(ljy * fx));
+  }
+  if constexpr (Lean) return;
   b.n_x[l] = nx, b.n_y[l] = ny, b.n_z[l] = nz;
   b.li_x[l] = lix, b.li_y[l] = liy, b.li_z[l] = liz;
   b.overlap[l] = g.overlap[l];
@@ -129,9 +136,10 @@ template <bool MaySlide>
 /// offsets are zeros, not gathered; the arithmetic with literal zeros is the same, bit for bit.
 /// Uniform: moreover there is one shape, so every radius and every m_eff is the same number
 /// (`same`), not gathered either.
-template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipCap>
+template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipCap, bool Lean = false>
 [[gnu::always_inline]] inline int law_blocks(LawBlock* const* blocks, const ContactParameters& p, double dt,
                                              const SameSpheres& same) {
+  constexpr bool Mirrored = Uniform && !ContactPoint;
   const double kn = p.kn, kt = p.kt, gn = p.gamma_n, gt = p.gamma_t, mu = p.mu, inv_kt = 1.0 / p.kt;
   constexpr int N = law_group;
   LawStage stages[N];
@@ -218,7 +226,7 @@ template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipC
 #pragma GCC ivdep
     for (int l = 0; l < lanes; ++l) {
 #pragma GCC unroll 4
-      for (int k = 0; k < N; ++k) law_outputs<true>(*blocks[k], stages[k], l, inv_kt);
+      for (int k = 0; k < N; ++k) law_outputs<true, Lean, Mirrored>(*blocks[k], stages[k], l, inv_kt);
     }
     return N;
   } else {
@@ -238,10 +246,10 @@ template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipC
 #endif
       if (any_sliding) {
 #pragma GCC ivdep
-        for (int l = 0; l < lanes; ++l) law_outputs<true>(b, g, l, inv_kt);
+        for (int l = 0; l < lanes; ++l) law_outputs<true, Lean, Mirrored>(b, g, l, inv_kt);
       } else {
 #pragma GCC ivdep
-        for (int l = 0; l < lanes; ++l) law_outputs<false>(b, g, l, inv_kt);
+        for (int l = 0; l < lanes; ++l) law_outputs<false, Lean, Mirrored>(b, g, l, inv_kt);
       }
       sliding_blocks += any_sliding;
     }
@@ -289,6 +297,13 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   const std::vector<std::int32_t>& touching = scratch.touching;
   [[maybe_unused]] const std::int32_t* hit = touching.data();  // (the rows' gather)
   const bool sheared = box.tilt_xy_rate != 0.0;
+  // A step's pass (springs advanced, no totals, no records): the sums read only the forces, the
+  // torques and the springs (law_outputs' Lean).
+#ifdef SUPERDEM_LANE_ROWS
+  const bool lean = update && !observe && !options.records;
+#else
+  constexpr bool lean = false;
+#endif
   const SphereOffset* offset = frames.offset.data();
   // Pass 2 for spheres anywhere in their bodies, or all at their centres (Centred: the offsets
   // are zeros and only the radii are read; law_blocks), or Uniform (above).
@@ -313,9 +328,11 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
     for (int k = 0; k < law_group; ++k) group[k] = &scratch.group[k];
     const auto law = [&]<bool Skip>() __attribute__((always_inline)) {
       if (contact_point) {
+        if (lean) return law_blocks<true, true, Centred, Uniform, Skip, true>(group, params, dt, same);
         return update ? law_blocks<true, true, Centred, Uniform, Skip>(group, params, dt, same)
                       : law_blocks<true, false, Centred, Uniform, Skip>(group, params, dt, same);
       }
+      if (lean) return law_blocks<false, true, Centred, Uniform, Skip, true>(group, params, dt, same);
       return update ? law_blocks<false, true, Centred, Uniform, Skip>(group, params, dt, same)
                     : law_blocks<false, false, Centred, Uniform, Skip>(group, params, dt, same);
     };
