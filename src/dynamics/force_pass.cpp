@@ -50,7 +50,7 @@ struct alignas(64) LawStage {
   alignas(64) double nx[lanes], ny[lanes], nz[lanes], overlap[lanes];
   alignas(64) double lix[lanes], liy[lanes], liz[lanes], ljx[lanes], ljy[lanes], ljz[lanes];
   alignas(64) double fn[lanes], sx[lanes], sy[lanes], sz[lanes], dmx[lanes], dmy[lanes], dmz[lanes];
-  alignas(64) double s0x[lanes], s0y[lanes], s0z[lanes];  // the spring before its projection
+  alignas(64) double s0_squared[lanes];  // the spring's squared length before its projection
   alignas(64) double ftx[lanes], fty[lanes], ftz[lanes], force_squared[lanes], cap[lanes];
   alignas(64) double r[lanes], inv_r[lanes];  // the distance and its inverse (inverse_sqrt)
 };
@@ -79,13 +79,13 @@ struct alignas(64) LawStage {
 /// Mirrored (tj = -ti, compute_forces' sums). The stores of whole vectors bound the law, and
 /// these were eleven of its twenty a lane.
 template <bool MaySlide, bool Lean = false, bool Mirrored = false>
-[[gnu::always_inline]] inline void law_outputs(LawBlock& b, const LawStage& g, int l, double inv_kt) {
+[[gnu::always_inline]] inline void law_outputs(LawBlock& b, const LawStage& g, int l, double inv_kt,
+                                               double radius) {
   double sx = g.sx[l], sy = g.sy[l], sz = g.sz[l];
   double ftx = g.ftx[l], fty = g.fty[l], ftz = g.ftz[l];
   if constexpr (MaySlide) {
     const double dmx = g.dmx[l], dmy = g.dmy[l], dmz = g.dmz[l];
-    const double s0x = g.s0x[l], s0y = g.s0y[l], s0z = g.s0z[l];
-    const bool spring_nonzero = fused(s0z, s0z, fused(s0y, s0y, s0x * s0x)) != 0.0;
+    const bool spring_nonzero = g.s0_squared[l] != 0.0;
     const double force_squared = g.force_squared[l], cap = g.cap[l];
     const bool sliding = force_squared > cap * cap;
     // On the sliding lanes force_squared > 0, so the ratio is finite there; elsewhere it is
@@ -100,8 +100,13 @@ template <bool MaySlide, bool Lean = false, bool Mirrored = false>
     ftx *= scale, fty *= scale, ftz *= scale;
   }
   const double nx = g.nx[l], ny = g.ny[l], nz = g.nz[l], fn = g.fn[l];
-  const double lix = g.lix[l], liy = g.liy[l], liz = g.liz[l];
-  const double ljx = g.ljx[l], ljy = g.ljy[l], ljz = g.ljz[l];
+  // (Mirrored: the lever is -R n, recomputed by law_blocks' own operation rather than kept.)
+  const double lix = Mirrored ? fused(-radius, nx, 0.0) : g.lix[l];
+  const double liy = Mirrored ? fused(-radius, ny, 0.0) : g.liy[l];
+  const double liz = Mirrored ? fused(-radius, nz, 0.0) : g.liz[l];
+  const double ljx = Mirrored ? fused(radius, nx, 0.0) : g.ljx[l];
+  const double ljy = Mirrored ? fused(radius, ny, 0.0) : g.ljy[l];
+  const double ljz = Mirrored ? fused(radius, nz, 0.0) : g.ljz[l];
   const double fx = fused(fn, nx, ftx), fy = fused(fn, ny, fty), fz = fused(fn, nz, ftz);
   b.f_x[l] = fx, b.f_y[l] = fy, b.f_z[l] = fz;
   b.ti_x[l] = fused(liy, fz, -(liz * fy)), b.ti_y[l] = fused(liz, fx, -(lix * fz));
@@ -207,7 +212,7 @@ template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipC
       if constexpr (Update) {
         sx = fused(vtx, dt, sx), sy = fused(vty, dt, sy), sz = fused(vtz, dt, sz);
       }
-      g.s0x[l] = sx, g.s0y[l] = sy, g.s0z[l] = sz;
+      g.s0_squared[l] = fused(sz, sz, fused(sy, sy, sx * sx));
       if constexpr (Update) {
         const double sn = fused(sz, nz, fused(sy, ny, sx * nx));
         sx = fused(-sn, nx, sx), sy = fused(-sn, ny, sy), sz = fused(-sn, nz, sz);
@@ -216,8 +221,11 @@ template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipC
       const double ftx = -fused(kt, sx, dmx), fty = -fused(kt, sy, dmy), ftz = -fused(kt, sz, dmz);
       g.force_squared[l] = fused(ftz, ftz, fused(fty, fty, ftx * ftx));
       g.cap[l] = mu * std::abs(fn);
-      g.nx[l] = nx, g.ny[l] = ny, g.nz[l] = nz, g.overlap[l] = overlap;
-      g.lix[l] = lix, g.liy[l] = liy, g.liz[l] = liz, g.ljx[l] = ljx, g.ljy[l] = ljy, g.ljz[l] = ljz;
+      g.nx[l] = nx, g.ny[l] = ny, g.nz[l] = nz;
+      if constexpr (!Lean) g.overlap[l] = overlap;
+      if constexpr (!Mirrored) {
+        g.lix[l] = lix, g.liy[l] = liy, g.liz[l] = liz, g.ljx[l] = ljx, g.ljy[l] = ljy, g.ljz[l] = ljz;
+      }
       g.fn[l] = fn, g.sx[l] = sx, g.sy[l] = sy, g.sz[l] = sz, g.dmx[l] = dmx, g.dmy[l] = dmy, g.dmz[l] = dmz;
       g.ftx[l] = ftx, g.fty[l] = fty, g.ftz[l] = ftz;
     }
@@ -226,7 +234,7 @@ template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipC
 #pragma GCC ivdep
     for (int l = 0; l < lanes; ++l) {
 #pragma GCC unroll 4
-      for (int k = 0; k < N; ++k) law_outputs<true, Lean, Mirrored>(*blocks[k], stages[k], l, inv_kt);
+      for (int k = 0; k < N; ++k) law_outputs<true, Lean, Mirrored>(*blocks[k], stages[k], l, inv_kt, same.radius);
     }
     return N;
   } else {
@@ -246,10 +254,10 @@ template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipC
 #endif
       if (any_sliding) {
 #pragma GCC ivdep
-        for (int l = 0; l < lanes; ++l) law_outputs<true, Lean, Mirrored>(b, g, l, inv_kt);
+        for (int l = 0; l < lanes; ++l) law_outputs<true, Lean, Mirrored>(b, g, l, inv_kt, same.radius);
       } else {
 #pragma GCC ivdep
-        for (int l = 0; l < lanes; ++l) law_outputs<false, Lean, Mirrored>(b, g, l, inv_kt);
+        for (int l = 0; l < lanes; ++l) law_outputs<false, Lean, Mirrored>(b, g, l, inv_kt, same.radius);
       }
       sliding_blocks += any_sliding;
     }
