@@ -521,6 +521,30 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         Vec3* const spring = list.spring.data();
         if (RowSums) {
           const auto row = [](double* rows, std::int32_t b) { return rows + 4 * static_cast<std::ptrdiff_t>(b); };
+          if constexpr (!SkipCap) {
+            // Where lanes often slide (the cap kept in every block: a flowing contact network),
+            // each lane's sums are added into its rows, i's as j's. Holding i's sums in registers
+            // while consecutive lanes share it (below) saves two loads and stores a lane but
+            // branches where i changes, which build/kernel's steps found 7% slower on the
+            // sheared spheres and 3% faster on the dense spheres at rest, and neither on the
+            // clumps. The same additions in the same order: the same bits either way.
+            for (int l = 0; l < used; ++l) {
+              double* const fi = row(force_rows, body_i[l]);
+              _mm256_store_pd(fi, _mm256_add_pd(_mm256_load_pd(fi), f[l]));
+              double* const tir = row(torque_rows, body_i[l]);
+              _mm256_store_pd(tir, _mm256_add_pd(_mm256_load_pd(tir), ti[l]));
+              double* const fj = row(force_rows, body_j[l]);
+              _mm256_store_pd(fj, _mm256_sub_pd(_mm256_load_pd(fj), f[l]));
+              double* const tjr = row(torque_rows, body_j[l]);
+              if (mirrored) {
+                _mm256_store_pd(tjr, _mm256_add_pd(_mm256_load_pd(tjr), ti[l]));
+              } else {
+                _mm256_store_pd(tjr, _mm256_sub_pd(_mm256_load_pd(tjr), tj[l]));
+              }
+              store(spring[cand[l]], xi[l]);
+            }
+            return;
+          }
           __m256d force_i = _mm256_load_pd(row(force_rows, body_i[0])), torque_i = _mm256_load_pd(row(torque_rows, body_i[0]));
           for (int l = 0; l < used; ++l) {
             if (l > 0 && body_i[l] != body_i[l - 1]) {

@@ -187,11 +187,13 @@ TEST(PerBodyLoops, TheCentredForcePassIsTheGeneralOneBitForBit) {
   // uniform pass (one radius, one m_eff; with AVX-512, the row scan of find_touching), two
   // the centred one. The centred pass runs twice, observing (the totals' scalar scatter) and
   // not (a step's: with AVX-512, the row scatter); all three must agree in every bit, the sign
-  // of a zero included.
+  // of a zero included. In the smaller box more pairs touch than there are bodies, so the step's
+  // pass sums in rows of four (compute_forces' RowSums, with AVX-512).
+  for (const double length : {10.0, 7.0})
   for (const int box_kind : {0, 1, 2}) {
     for (const int shapes : {1, 2}) {
       for (const LeverArm arm : {LeverArm::contact_point, LeverArm::sphere_radius}) {
-        SystemState s = random_spheres(300, shapes, 10.0, 5);
+        SystemState s = random_spheres(300, shapes, length, 5);
         if (box_kind == 0) s.box.tilt_xy_rate = 0.3;
         if (box_kind == 2) s.box.periodic[0] = false;
         ContactParameters p;
@@ -217,9 +219,9 @@ TEST(PerBodyLoops, TheCentredForcePassIsTheGeneralOneBitForBit) {
           for (std::size_t b = 0; b < s.bodies.size(); ++b) {
             for (const SystemState* other : {&s, &s_step}) {
               ASSERT_EQ(bits(other->bodies.force[b]), bits(s_general.bodies.force[b]))
-                  << "box " << box_kind << ", evaluation " << evaluation << ", body " << b;
+                  << "length " << length << ", box " << box_kind << ", evaluation " << evaluation << ", body " << b;
               ASSERT_EQ(bits(other->bodies.torque[b]), bits(s_general.bodies.torque[b]))
-                  << "box " << box_kind << ", evaluation " << evaluation << ", body " << b;
+                  << "length " << length << ", box " << box_kind << ", evaluation " << evaluation << ", body " << b;
             }
           }
           for (std::size_t c = 0; c < list.spring.size(); ++c) {
@@ -228,6 +230,9 @@ TEST(PerBodyLoops, TheCentredForcePassIsTheGeneralOneBitForBit) {
           }
         }
         EXPECT_GT(touching, 500);
+        if (length < 10.0) {
+          EXPECT_GT(touching, 5 * 300);  // (every evaluation's touching pairs outnumber the bodies)
+        }
       }
     }
   }
@@ -249,12 +254,15 @@ TEST(PerBodyLoops, TheLawLeavesTheCoulombCapOutOfBlocksThatDoNotSlideBitForBit) 
   // Five evaluations with springs carried, some blocks sliding and some not, in a sheared box
   // and one at rest, both lever arms, uniform, centred and general spheres, observing or not:
   // forces, torques and springs against the pass made to keep the cap in every block, bit for
-  // bit (the sign of a zero included).
+  // bit (the sign of a zero included). In the smaller box more pairs touch than there are
+  // bodies, so a step's pass sums in rows (RowSums, with AVX-512), each lane into its rows where
+  // the cap is kept in every block and i's sums held in registers where it is left out.
+  for (const double length : {10.0, 7.0})
   for (const bool sheared : {false, true}) {
     for (const int shapes : {1, 2}) {
       for (const bool centred : {true, false}) {
         for (const LeverArm arm : {LeverArm::contact_point, LeverArm::sphere_radius}) {
-          SystemState s = random_spheres(300, shapes, 10.0, 11);
+          SystemState s = random_spheres(300, shapes, length, 11);
           for (std::size_t b = 0; b < s.bodies.size(); ++b) {  // (most pairs stick, a few slide)
             s.bodies.velocity[b] *= b % 7 == 0 ? 1.0 : 1e-3;
             s.bodies.angular_momentum[b] *= b % 7 == 0 ? 1.0 : 1e-3;
@@ -288,8 +296,11 @@ TEST(PerBodyLoops, TheLawLeavesTheCoulombCapOutOfBlocksThatDoNotSlideBitForBit) 
             }
           }
           // Both kinds of block were evaluated.
-          EXPECT_GT(sliding, 0u) << sheared << shapes << centred;
-          EXPECT_LT(2 * sliding, blocks) << sheared << shapes << centred;
+          EXPECT_GT(sliding, 0u) << length << sheared << shapes << centred;
+          EXPECT_LT(2 * sliding, blocks) << length << sheared << shapes << centred;
+          if (length < 10.0) {
+            EXPECT_GT(blocks * lanes, 5u * 300u) << "the touching pairs outnumber the bodies";
+          }
         }
       }
     }
@@ -449,7 +460,9 @@ TEST(PerBodyLoops, AShearedGasKeepsEveryTouchingPairListedAndRebuildsLessForItsA
     const double affine_move = 0.25 * start.box.length.y() * settings.dt;  // the fastest body's, per step
     const double naive = steps * 2.0 * affine_move / settings.skin;
     const double builds = static_cast<double>(sim.list_builds() - 1);
-    if (random_part < 0.5) EXPECT_LT(builds, 0.25 * naive) << builds << " builds";
+    if (random_part < 0.5) {
+      EXPECT_LT(builds, 0.25 * naive) << builds << " builds";
+    }
     std::printf("random part %.1f: %.0f builds in %d steps (%.0f for the affine moves as moves), %d steps crossing y\n",
                 random_part, builds, steps, naive, crossed);
   }
@@ -462,7 +475,7 @@ TEST(PerBodyLoops, AGasRunWithTheMoveBoundAndSparseKicksIsTheMeasuredDenseRunBit
   // same rebuilds on the same steps and the same end state, bit for bit.
   // Also one size in a sheared (Lees-Edwards) box, its tilt changing every step, with bodies
   // crossing y (where the bound must be forgotten: note_wrap).
-  for (const auto [shapes, tilt_rate] : {std::pair{1, 0.0}, std::pair{2, 0.0}, std::pair{1, 2.0}}) {
+  for (const auto& [shapes, tilt_rate] : {std::pair{1, 0.0}, std::pair{2, 0.0}, std::pair{1, 2.0}}) {
     // On a cubic lattice of spacing 16 / 7 (no sphere is wider than 1.5), jittered by 0.3.
     SystemState start = random_spheres(300, shapes, 16.0, 9);
     start.box.tilt_xy_rate = tilt_rate;
