@@ -521,6 +521,18 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
         Vec3* const spring = list.spring.data();
         if (RowSums) {
           const auto row = [](double* rows, std::int32_t b) { return rows + 4 * static_cast<std::ptrdiff_t>(b); };
+          // A lane's force subtracted from j's row, its torque on j added to j's, its spring stored.
+          const auto sum_j_and_spring = [&](int l) __attribute__((always_inline)) {
+            double* const fj = row(force_rows, body_j[l]);
+            _mm256_store_pd(fj, _mm256_sub_pd(_mm256_load_pd(fj), f[l]));
+            double* const tjr = row(torque_rows, body_j[l]);
+            if (mirrored) {
+              _mm256_store_pd(tjr, _mm256_add_pd(_mm256_load_pd(tjr), ti[l]));
+            } else {
+              _mm256_store_pd(tjr, _mm256_sub_pd(_mm256_load_pd(tjr), tj[l]));
+            }
+            store(spring[cand[l]], xi[l]);
+          };
           if constexpr (!SkipCap) {
             // Where lanes often slide (the cap kept in every block: a flowing contact network),
             // each lane's sums are added into its rows, i's as j's. Holding i's sums in registers
@@ -533,15 +545,7 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
               _mm256_store_pd(fi, _mm256_add_pd(_mm256_load_pd(fi), f[l]));
               double* const tir = row(torque_rows, body_i[l]);
               _mm256_store_pd(tir, _mm256_add_pd(_mm256_load_pd(tir), ti[l]));
-              double* const fj = row(force_rows, body_j[l]);
-              _mm256_store_pd(fj, _mm256_sub_pd(_mm256_load_pd(fj), f[l]));
-              double* const tjr = row(torque_rows, body_j[l]);
-              if (mirrored) {
-                _mm256_store_pd(tjr, _mm256_add_pd(_mm256_load_pd(tjr), ti[l]));
-              } else {
-                _mm256_store_pd(tjr, _mm256_sub_pd(_mm256_load_pd(tjr), tj[l]));
-              }
-              store(spring[cand[l]], xi[l]);
+              sum_j_and_spring(l);
             }
             return;
           }
@@ -552,17 +556,8 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
               _mm256_store_pd(row(torque_rows, body_i[l - 1]), torque_i);
               force_i = _mm256_load_pd(row(force_rows, body_i[l])), torque_i = _mm256_load_pd(row(torque_rows, body_i[l]));
             }
-            force_i = _mm256_add_pd(force_i, f[l]);
-            double* const fj = row(force_rows, body_j[l]);
-            _mm256_store_pd(fj, _mm256_sub_pd(_mm256_load_pd(fj), f[l]));
-            torque_i = _mm256_add_pd(torque_i, ti[l]);
-            double* const tjr = row(torque_rows, body_j[l]);
-            if (mirrored) {
-              _mm256_store_pd(tjr, _mm256_add_pd(_mm256_load_pd(tjr), ti[l]));
-            } else {
-              _mm256_store_pd(tjr, _mm256_sub_pd(_mm256_load_pd(tjr), tj[l]));
-            }
-            store(spring[cand[l]], xi[l]);
+            force_i = _mm256_add_pd(force_i, f[l]), torque_i = _mm256_add_pd(torque_i, ti[l]);
+            sum_j_and_spring(l);
           }
           _mm256_store_pd(row(force_rows, body_i[used - 1]), force_i);
           _mm256_store_pd(row(torque_rows, body_i[used - 1]), torque_i);
