@@ -56,7 +56,7 @@ target_compile_definitions(superdem_lib PUBLIC
 # The force pass rounds as written: no multiply and add fused by the compiler (its fused
 # multiply-adds are the ones written as such), so that every path and lane position gives a
 # contact the same bits, whatever the compiler's choice of which product to fuse
-# (dynamics/force_pass.cpp, law_blocks).
+# (dynamics/force_pass.cpp, with the law of dynamics/law_blocks.hpp, which only it includes).
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/dynamics/force_pass.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(superdem_lib SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(superdem_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
