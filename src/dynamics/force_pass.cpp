@@ -57,10 +57,14 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   // A step's pass 2 sums the forces and torques in rows of four doubles when there are about as
   // many contacts as bodies or more (RowSums: the rows' zeros and their copy into the bodies
   // cost about 0.4 ns a body, and save about 0.7 ns a contact); else in the bodies' own rows.
+  // (Without totals and records, pass 2's sums read only the forces, the torques and the
+  // springs: the lane rows' sums below, and law_outputs' Lean when the springs advance too.)
 #ifdef SUPERDEM_LANE_ROWS
-  const bool row_sums = !observe && !options.records && n_hit >= bodies.size();
+  const bool sums_only = !observe && !options.records;
+  const bool row_sums = sums_only && n_hit >= bodies.size();
+  const bool lean = sums_only && update;
 #else
-  constexpr bool row_sums = false;
+  [[maybe_unused]] constexpr bool sums_only = false, row_sums = false, lean = false;
 #endif
   // The bodies' sums start at zero (flat arrays of doubles: whole-vector stores; or, when few
   // bodies were forced, those), unless the row sums will write every body after the pairs.
@@ -75,13 +79,6 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
   const std::vector<std::int32_t>& touching = scratch.touching;
   [[maybe_unused]] const std::int32_t* hit = touching.data();  // (the rows' gather)
   const bool sheared = box.tilt_xy_rate != 0.0;
-  // A step's pass (springs advanced, no totals, no records): the sums read only the forces, the
-  // torques and the springs (law_outputs' Lean).
-#ifdef SUPERDEM_LANE_ROWS
-  const bool lean = update && !observe && !options.records;
-#else
-  constexpr bool lean = false;
-#endif
   const SphereOffset* offset = frames.offset.data();
   // Pass 2 for spheres anywhere in their bodies, or all at their centres (Centred: the offsets
   // are zeros and only the radii are read; law_blocks), or Uniform (above).
@@ -274,13 +271,10 @@ ContactTotals compute_forces(SystemState& state, const SphereFrames& frames, Con
       const std::int32_t(&body_j)[lanes] = ix.body_j;
 #endif
 #ifdef SUPERDEM_LANE_ROWS
-      if (!observe && !options.records) {  // (a step's pass: the sums and the springs only)
+      if (sums_only) {  // (a step's pass: the sums and the springs only)
         using namespace lane_rows;
-        // Mirrored: for centred spheres of one radius with the force at the sphere radius, the
-        // levers are l_j = -l_i exactly (R n and 0 - R n, or +0 both where R n is zero), so
-        // tj = -ti exactly save for the sign of a zero; a body's torque sum is never -0 (it
-        // starts at +0, and x - x is +0), so t - tj and t + ti are the same bits.
-        const bool mirrored = Uniform && !contact_point;
+        // (Mirrored: t + ti where t - tj; the law of a step's pass then leaves tj out.)
+        const bool mirrored = mirrored_levers(Uniform, contact_point);
         __m256d f[lanes], ti[lanes], tj[lanes], xi[lanes];
         to_rows(block.f_x, block.f_y, block.f_z, f);
         to_rows(block.ti_x, block.ti_y, block.ti_z, ti);

@@ -111,6 +111,12 @@ struct SameSpheres {
 inline bool uniform_spheres(const SystemState& state, const SphereFrames& frames) {
   return frames.all_centred && state.shapes.size() == 1;
 }
+/// Whether a pair's levers are l_j = -l_i exactly: centred spheres of one radius (Uniform) with the
+/// force at the sphere radius, R n and 0 - R n (or +0 both where R n is zero). Then the torque on
+/// j is minus the torque on i save for the sign of a zero: the law need not keep l_j nor output
+/// tj (law_blocks), and the sums add ti where they would subtract tj (compute_forces; a body's
+/// torque sum is never -0: it starts at +0, and x - x is +0, so the bits are the same).
+constexpr bool mirrored_levers(bool uniform, bool contact_point) { return uniform && !contact_point; }
 inline SameSpheres same_spheres(const SystemState& state) {
   const Shape& shape = state.shapes[0];
   return {shape.spheres[0].radius, effective_mass(shape.mass(), shape.mass())};

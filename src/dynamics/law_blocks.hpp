@@ -11,6 +11,7 @@
 
 namespace superdem::law_lanes {
 
+using force_pass_parts::mirrored_levers;
 using force_pass_parts::SameSpheres;
 
 /// a b + c: one fused multiply-add where the CPU has them, else a product and a sum. The law
@@ -57,7 +58,7 @@ struct alignas(64) LawStage {
 /// not slide: its scale would be 1 (x * 1.0 is x) and its spring would stay.
 /// Lean: a step's pass, whose sums read only the force, the torques and the spring; the normal,
 /// lever, overlap and normal force (for totals and records) are not stored, nor tj when
-/// Mirrored (tj = -ti, compute_forces' sums). The stores of whole vectors bound the law, and
+/// Mirrored (mirrored_levers: the sums add ti instead). The stores of whole vectors bound the law, and
 /// these were eleven of its twenty a lane.
 template <bool MaySlide, bool Lean = false, bool Mirrored = false>
 [[gnu::always_inline]] inline void law_outputs(LawBlock& b, const LawStage& g, int l, double inv_kt,
@@ -125,7 +126,7 @@ template <bool MaySlide, bool Lean = false, bool Mirrored = false>
 template <bool ContactPoint, bool Update, bool Centred, bool Uniform, bool SkipCap, bool Lean = false>
 [[gnu::always_inline]] inline int law_blocks(LawBlock* const* blocks, const ContactParameters& p, double dt,
                                              const SameSpheres& same) {
-  constexpr bool Mirrored = Uniform && !ContactPoint;
+  constexpr bool Mirrored = mirrored_levers(Uniform, ContactPoint);
   const double kn = p.kn, kt = p.kt, gn = p.gamma_n, gt = p.gamma_t, mu = p.mu, inv_kt = 1.0 / p.kt;
   constexpr int N = law_group;
   LawStage stages[N];

@@ -189,49 +189,50 @@ TEST(PerBodyLoops, TheCentredForcePassIsTheGeneralOneBitForBit) {
   // not (a step's: with AVX-512, the row scatter); all three must agree in every bit, the sign
   // of a zero included. In the smaller box more pairs touch than there are bodies, so the step's
   // pass sums in rows of four (compute_forces' RowSums, with AVX-512).
-  for (const double length : {10.0, 7.0})
-  for (const int box_kind : {0, 1, 2}) {
-    for (const int shapes : {1, 2}) {
-      for (const LeverArm arm : {LeverArm::contact_point, LeverArm::sphere_radius}) {
-        SystemState s = random_spheres(300, shapes, length, 5);
-        if (box_kind == 0) s.box.tilt_xy_rate = 0.3;
-        if (box_kind == 2) s.box.periodic[0] = false;
-        ContactParameters p;
-        p.mu = 0.3;
-        p.lever_arm = arm;
-        SphereFrames frames = frames_of(s);
-        ASSERT_TRUE(frames.all_centred);
-        ContactList list(0.1);
-        list.build(s, frames, -1);
-        SphereFrames general = frames;
-        general.all_centred = false;
-        SystemState s_general = s, s_step = s;
-        ContactList list_general = list, list_step = list;
-        WallContacts walls, walls_general, walls_step;
-        ForceScratch scratch, scratch_general, scratch_step;
-        std::int64_t touching = 0;
-        for (std::int64_t evaluation = 0; evaluation < 5; ++evaluation) {
-          const ContactTotals t =
-              compute_forces(s, frames, list, walls, p, 1e-3, evaluation, {.observe = true}, scratch);
-          compute_forces(s_general, general, list_general, walls_general, p, 1e-3, evaluation, {}, scratch_general);
-          compute_forces(s_step, frames, list_step, walls_step, p, 1e-3, evaluation, {}, scratch_step);
-          touching += t.sphere_contacts;
-          for (std::size_t b = 0; b < s.bodies.size(); ++b) {
-            for (const SystemState* other : {&s, &s_step}) {
-              ASSERT_EQ(bits(other->bodies.force[b]), bits(s_general.bodies.force[b]))
-                  << "length " << length << ", box " << box_kind << ", evaluation " << evaluation << ", body " << b;
-              ASSERT_EQ(bits(other->bodies.torque[b]), bits(s_general.bodies.torque[b]))
-                  << "length " << length << ", box " << box_kind << ", evaluation " << evaluation << ", body " << b;
+  for (const double length : {10.0, 7.0}) {
+    for (const int box_kind : {0, 1, 2}) {
+      for (const int shapes : {1, 2}) {
+        for (const LeverArm arm : {LeverArm::contact_point, LeverArm::sphere_radius}) {
+          SystemState s = random_spheres(300, shapes, length, 5);
+          if (box_kind == 0) s.box.tilt_xy_rate = 0.3;
+          if (box_kind == 2) s.box.periodic[0] = false;
+          ContactParameters p;
+          p.mu = 0.3;
+          p.lever_arm = arm;
+          SphereFrames frames = frames_of(s);
+          ASSERT_TRUE(frames.all_centred);
+          ContactList list(0.1);
+          list.build(s, frames, -1);
+          SphereFrames general = frames;
+          general.all_centred = false;
+          SystemState s_general = s, s_step = s;
+          ContactList list_general = list, list_step = list;
+          WallContacts walls, walls_general, walls_step;
+          ForceScratch scratch, scratch_general, scratch_step;
+          std::int64_t touching = 0;
+          for (std::int64_t evaluation = 0; evaluation < 5; ++evaluation) {
+            const ContactTotals t =
+                compute_forces(s, frames, list, walls, p, 1e-3, evaluation, {.observe = true}, scratch);
+            compute_forces(s_general, general, list_general, walls_general, p, 1e-3, evaluation, {}, scratch_general);
+            compute_forces(s_step, frames, list_step, walls_step, p, 1e-3, evaluation, {}, scratch_step);
+            touching += t.sphere_contacts;
+            for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+              for (const SystemState* other : {&s, &s_step}) {
+                ASSERT_EQ(bits(other->bodies.force[b]), bits(s_general.bodies.force[b]))
+                    << "length " << length << ", box " << box_kind << ", evaluation " << evaluation << ", body " << b;
+                ASSERT_EQ(bits(other->bodies.torque[b]), bits(s_general.bodies.torque[b]))
+                    << "length " << length << ", box " << box_kind << ", evaluation " << evaluation << ", body " << b;
+              }
+            }
+            for (std::size_t c = 0; c < list.spring.size(); ++c) {
+              ASSERT_EQ(bits(list.spring[c]), bits(list_general.spring[c]));
+              ASSERT_EQ(bits(list_step.spring[c]), bits(list_general.spring[c]));
             }
           }
-          for (std::size_t c = 0; c < list.spring.size(); ++c) {
-            ASSERT_EQ(bits(list.spring[c]), bits(list_general.spring[c]));
-            ASSERT_EQ(bits(list_step.spring[c]), bits(list_general.spring[c]));
+          EXPECT_GT(touching, 500);
+          if (length < 10.0) {
+            EXPECT_GT(touching, 5 * 300);  // (every evaluation's touching pairs outnumber the bodies)
           }
-        }
-        EXPECT_GT(touching, 500);
-        if (length < 10.0) {
-          EXPECT_GT(touching, 5 * 300);  // (every evaluation's touching pairs outnumber the bodies)
         }
       }
     }
@@ -257,49 +258,50 @@ TEST(PerBodyLoops, TheLawLeavesTheCoulombCapOutOfBlocksThatDoNotSlideBitForBit) 
   // bit (the sign of a zero included). In the smaller box more pairs touch than there are
   // bodies, so a step's pass sums in rows (RowSums, with AVX-512), each lane into its rows where
   // the cap is kept in every block and i's sums held in registers where it is left out.
-  for (const double length : {10.0, 7.0})
-  for (const bool sheared : {false, true}) {
-    for (const int shapes : {1, 2}) {
-      for (const bool centred : {true, false}) {
-        for (const LeverArm arm : {LeverArm::contact_point, LeverArm::sphere_radius}) {
-          SystemState s = random_spheres(300, shapes, length, 11);
-          for (std::size_t b = 0; b < s.bodies.size(); ++b) {  // (most pairs stick, a few slide)
-            s.bodies.velocity[b] *= b % 7 == 0 ? 1.0 : 1e-3;
-            s.bodies.angular_momentum[b] *= b % 7 == 0 ? 1.0 : 1e-3;
-          }
-          if (sheared) s.box.tilt_xy_rate = 0.3;
-          ContactParameters p;
-          p.mu = 0.5;
-          p.lever_arm = arm;
-          SphereFrames frames = frames_of(s);
-          frames.all_centred = centred;
-          ContactList list(0.1);
-          list.build(s, frames, -1);
-          SystemState s_capped = s;
-          ContactList list_capped = list;
-          WallContacts walls, walls_capped;
-          ForceScratch scratch, scratch_capped;
-          std::size_t blocks = 0, sliding = 0;
-          for (std::int64_t evaluation = 0; evaluation < 5; ++evaluation) {
-            const ForcePassOptions options{.observe = evaluation % 2 == 1};
-            scratch.blocks = scratch.sliding_blocks = 0;  // (leave the cap out where it can)
-            compute_forces(s, frames, list, walls, p, 1e-3, evaluation, options, scratch);
-            blocks += scratch.blocks, sliding += scratch.sliding_blocks;
-            scratch_capped.blocks = scratch_capped.sliding_blocks = 1;  // (keep it in every block)
-            compute_forces(s_capped, frames, list_capped, walls_capped, p, 1e-3, evaluation, options, scratch_capped);
-            for (std::size_t b = 0; b < s.bodies.size(); ++b) {
-              ASSERT_EQ(bits(s.bodies.force[b]), bits(s_capped.bodies.force[b])) << "evaluation " << evaluation;
-              ASSERT_EQ(bits(s.bodies.torque[b]), bits(s_capped.bodies.torque[b])) << "evaluation " << evaluation;
+  for (const double length : {10.0, 7.0}) {
+    for (const bool sheared : {false, true}) {
+      for (const int shapes : {1, 2}) {
+        for (const bool centred : {true, false}) {
+          for (const LeverArm arm : {LeverArm::contact_point, LeverArm::sphere_radius}) {
+            SystemState s = random_spheres(300, shapes, length, 11);
+            for (std::size_t b = 0; b < s.bodies.size(); ++b) {  // (most pairs stick, a few slide)
+              s.bodies.velocity[b] *= b % 7 == 0 ? 1.0 : 1e-3;
+              s.bodies.angular_momentum[b] *= b % 7 == 0 ? 1.0 : 1e-3;
             }
-            for (std::size_t c = 0; c < list.spring.size(); ++c) {
-              ASSERT_EQ(bits(list.spring[c]), bits(list_capped.spring[c])) << "evaluation " << evaluation;
+            if (sheared) s.box.tilt_xy_rate = 0.3;
+            ContactParameters p;
+            p.mu = 0.5;
+            p.lever_arm = arm;
+            SphereFrames frames = frames_of(s);
+            frames.all_centred = centred;
+            ContactList list(0.1);
+            list.build(s, frames, -1);
+            SystemState s_capped = s;
+            ContactList list_capped = list;
+            WallContacts walls, walls_capped;
+            ForceScratch scratch, scratch_capped;
+            std::size_t blocks = 0, sliding = 0;
+            for (std::int64_t evaluation = 0; evaluation < 5; ++evaluation) {
+              const ForcePassOptions options{.observe = evaluation % 2 == 1};
+              scratch.blocks = scratch.sliding_blocks = 0;  // (leave the cap out where it can)
+              compute_forces(s, frames, list, walls, p, 1e-3, evaluation, options, scratch);
+              blocks += scratch.blocks, sliding += scratch.sliding_blocks;
+              scratch_capped.blocks = scratch_capped.sliding_blocks = 1;  // (keep it in every block)
+              compute_forces(s_capped, frames, list_capped, walls_capped, p, 1e-3, evaluation, options, scratch_capped);
+              for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+                ASSERT_EQ(bits(s.bodies.force[b]), bits(s_capped.bodies.force[b])) << "evaluation " << evaluation;
+                ASSERT_EQ(bits(s.bodies.torque[b]), bits(s_capped.bodies.torque[b])) << "evaluation " << evaluation;
+              }
+              for (std::size_t c = 0; c < list.spring.size(); ++c) {
+                ASSERT_EQ(bits(list.spring[c]), bits(list_capped.spring[c])) << "evaluation " << evaluation;
+              }
             }
-          }
-          // Both kinds of block were evaluated.
-          EXPECT_GT(sliding, 0u) << length << sheared << shapes << centred;
-          EXPECT_LT(2 * sliding, blocks) << length << sheared << shapes << centred;
-          if (length < 10.0) {
-            EXPECT_GT(blocks * lanes, 5u * 300u) << "the touching pairs outnumber the bodies";
+            // Both kinds of block were evaluated.
+            EXPECT_GT(sliding, 0u) << length << sheared << shapes << centred;
+            EXPECT_LT(2 * sliding, blocks) << length << sheared << shapes << centred;
+            if (length < 10.0) {
+              EXPECT_GT(blocks * lanes, 5u * 300u) << "the touching pairs outnumber the bodies";
+            }
           }
         }
       }
